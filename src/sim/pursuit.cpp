@@ -85,6 +85,37 @@ void PursuitScenario::validate() const {
   if (!(distance_m >= 0.0)) fail("distance_m", distance_m, "must be >= 0");
 }
 
+TargetDemand target_demand(const std::array<std::vector<double>, 4>& q_target, double dt_s,
+                           const std::array<otg::Limits, 4>& limits, std::size_t first) {
+  TargetDemand d;
+  const std::size_t n = q_target[0].size();
+  // Five-point stencils need two samples either side.
+  const std::size_t begin = std::max<std::size_t>(first, 2);
+  if (n < 5 || begin + 2 >= n) return d;
+  const double h = dt_s;
+  long within = 0, counted = 0;
+  for (std::size_t i = begin; i + 2 < n; ++i) {
+    bool inside = true;
+    for (int j = 0; j < 4; ++j) {
+      const std::vector<double>& q = q_target[j];
+      const double v = (q[i + 1] - q[i - 1]) / (2.0 * h);
+      const double a = (q[i + 1] - 2.0 * q[i] + q[i - 1]) / (h * h);
+      const double jerk = (q[i + 2] - 2.0 * q[i + 1] + 2.0 * q[i - 1] - q[i - 2]) / (2.0 * h * h * h);
+      const double rv = std::fabs(v) / limits[j].v_max;
+      const double ra = std::fabs(a) / limits[j].a_max;
+      const double rj = std::fabs(jerk) / limits[j].j_max;
+      d.velocity_ratio[j] = std::max(d.velocity_ratio[j], rv);
+      d.acceleration_ratio[j] = std::max(d.acceleration_ratio[j], ra);
+      d.jerk_ratio[j] = std::max(d.jerk_ratio[j], rj);
+      inside = inside && rv <= 1.0 && ra <= 1.0 && rj <= 1.0;
+    }
+    within += inside ? 1 : 0;
+    ++counted;
+  }
+  d.within_limits_fraction = static_cast<double>(within) / static_cast<double>(counted);
+  return d;
+}
+
 std::vector<std::string> builtin_pursuit_scenario_names() {
   return {"olaf-reference-sea", "dcma-reference-sea", "olaf-sine", "dcma-sine"};
 }
@@ -101,13 +132,18 @@ PursuitScenario builtin_pursuit_scenario(const std::string& name, std::uint64_t 
   }
   PursuitScenario s;
   s.name = name;
+  s.seed = seed;
   s.arm = olaf ? "olaf" : "dcma";
   const kin::ArmModel arm = kin::load_builtin_loading_arm(s.arm);
   Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
   rest.translation() = arm.flanging_area.center_m();
-  // Planning period and horizon: H = 4 (OLAF), 10 (DCMA) as in the thesis; T_p = 14 and 27 PLC
-  // cycles (0.42 s at 1/4 scale, 0.81 s full scale: the predictor's 0.8 s Froude-scaled).
-  s.horizon = olaf ? 4 : 10;
+  // Planning period: 14 and 27 PLC cycles (0.42 s at 1/4 scale, 0.81 s full scale: the
+  // predictor's 0.8 s Froude-scaled). Horizon: the thesis' H = 10 for the DCMA; for the OLAF
+  // H = 8 instead of the thesis' 4 (whose T_p the thesis does not give): the look-ahead H T_p
+  // must be of the order of the time the joint needs to reverse its acceleration
+  // (2 a_max / j_max = 4 s for the OLAF inboard joint); H = 4 (1.7 s) falls into a limit cycle
+  // as soon as the target leaves the limits (docs/results.md: 455 mm against 77 mm, Hs 0.5 m).
+  s.horizon = olaf ? 8 : 10;
   s.planning_steps = olaf ? 14 : 27;
   s.distance_m = olaf ? 0.25 : 1.0;
   if (sine) {
@@ -158,16 +194,28 @@ PursuitResult run_pursuit(const PursuitScenario& scenario, PlannerKind planner,
   PursuitMetrics& m = result.metrics;
   m.tolerance_m = model.position_tolerance_m;
 
-  // Start: joints at rest on the first target.
+  // Start: the joints already on the first target with its velocity and acceleration (within
+  // the limits), as after a deployment that ends in pursuit; a start at rest on a moving target
+  // would add a transient that the warm-up does not always cover.
   std::array<double, 4> q_target{};
   Eigen::Vector3d p_target;
-  if (!targets.solve(motion.at(0.0), q_target, p_target)) {
-    throw std::runtime_error("pursuit scenario '" + scenario.name +
-                             "': the initial target is not reachable by the arm");
+  std::array<std::array<double, 4>, 3> q0{};  // targets at 0, T_e, 2 T_e
+  for (int i = 0; i < 3; ++i) {
+    if (!targets.solve(motion.at(i * te), q0[i], p_target)) {
+      throw std::runtime_error("pursuit scenario '" + scenario.name +
+                               "': the initial target is not reachable by the arm");
+    }
   }
+  q_target = q0[0];
+  (void)targets.solve(motion.at(0.0), q_target, p_target);
   otg::OnlineGenerator generator(4, te);
   std::array<otg::State, 4> start{};
-  for (int j = 0; j < 4; ++j) start[j] = {q_target[j], 0.0, 0.0};
+  for (int j = 0; j < 4; ++j) {
+    const double v = (-3.0 * q0[0][j] + 4.0 * q0[1][j] - q0[2][j]) / (2.0 * te);
+    const double a = (q0[0][j] - 2.0 * q0[1][j] + q0[2][j]) / (te * te);
+    start[j] = {q_target[j], std::clamp(v, -limits[j].v_max, limits[j].v_max),
+                std::clamp(a, -limits[j].a_max, limits[j].a_max)};
+  }
   (void)generator.reset(start);
 
   plan::PlannerOptions options;
@@ -288,6 +336,9 @@ PursuitResult run_pursuit(const PursuitScenario& scenario, PlannerKind planner,
   }
   for (const auto& p : planners) m.fallbacks += p.fallbacks();
   m.ik_failures = targets.failures;
+  const auto first_stat = static_cast<std::size_t>(
+      std::lower_bound(series.t.begin(), series.t.end(), stats_from) - series.t.begin());
+  m.target_demand = target_demand(series.q_target, te, limits, first_stat);
   return result;
 }
 

@@ -43,6 +43,15 @@ std::string pursuit_metrics_json(const PursuitResult& r, std::uint64_t seed) {
   j["limit_violations"] = m.limit_violations;
   j["ik_failures"] = m.ik_failures;
   j["plans"] = m.plans;
+  nlohmann::json demand;
+  const TargetDemand& d = m.target_demand;
+  for (int k = 0; k < 4; ++k) {
+    demand[kActuatedJointNames[k]] = {{"velocity", d.velocity_ratio[k]},
+                                      {"acceleration", d.acceleration_ratio[k]},
+                                      {"jerk", d.jerk_ratio[k]}};
+  }
+  j["target_demand_ratio"] = demand;
+  j["target_within_limits_fraction"] = d.within_limits_fraction;
   return j.dump(2);
 }
 

@@ -90,17 +90,105 @@ class Section {
   std::set<std::string> known_;
 };
 
-}  // namespace
+const std::set<std::string> kMotionKeys = {
+    "type",   "amplitude_y_m", "amplitude_z_m", "frequency_y_hz", "frequency_z_hz", "hs_m",
+    "period_s", "period_kind", "gamma",        "direction_deg",  "scale",          "vessels"};
 
-ConnectionScenario parse_connection_scenario(std::string_view text, const std::string& source,
-                                             const std::filesystem::path& data_dir) {
-  YAML::Node doc;
+struct ParsedMotion {
+  std::shared_ptr<const ManifoldMotion> motion;
+  std::shared_ptr<const sea::Scene> scene;  // null for a sine motion
+};
+
+// The `motion` section, shared by the connection and the pursuit files: a sine motion of the
+// manifold or a sea state (the reference scene with overrides), with the manifold at rest at
+// the centre of the arm's flanging area.
+ParsedMotion parse_motion(const Section& m, const std::string& arm_name, std::uint64_t seed,
+                          const std::filesystem::path& data_dir) {
+  std::string type;
+  m.get("type", type);
+  const kin::ArmModel arm = kin::load_builtin_loading_arm(arm_name);
+  Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
+  rest.translation() = arm.flanging_area.center_m();
+  if (type == "sine") {
+    SineMotionParameters p;
+    m.number("amplitude_y_m", p.amplitude_y_m, 0.0, 10.0);
+    m.number("amplitude_z_m", p.amplitude_z_m, 0.0, 10.0);
+    m.number("frequency_y_hz", p.frequency_y_hz, 0.0, 2.0);
+    m.number("frequency_z_hz", p.frequency_z_hz, 0.0, 2.0);
+    return {std::make_shared<SineManifoldMotion>(rest, p), nullptr};
+  }
+  if (type != "sea") m.fail("type", "= '" + type + "': expected sine or sea");
+  std::string vessels = "parametric";
+  m.get("vessels", vessels);
+  sea::VesselModelSource src;
   try {
-    doc = YAML::Load(std::string(text));
+    src = sea::vessel_model_source_from_string(vessels);
+  } catch (const std::exception& e) {
+    m.fail("vessels", std::string("= '") + vessels + "': " + e.what());
+  }
+  sea::Scene scene = sea::reference_scene(src, data_dir);
+  m.number("hs_m", scene.sea.hs_m, 0.1, 15.0);
+  m.number("period_s", scene.sea.period_s, 2.0, 30.0);
+  if (m.has("period_kind")) {
+    std::string kind;
+    m.get("period_kind", kind);
+    try {
+      scene.sea.period_kind = sea::period_kind_from_string(kind);
+    } catch (const std::exception& e) {
+      m.fail("period_kind", "= '" + kind + "': expected tp, tz or t1");
+    }
+  }
+  if (m.has("gamma")) {
+    double g = 1.0;
+    m.number("gamma", g, 1.0, 7.0);
+    scene.sea.gamma = g;
+  }
+  m.number("direction_deg", scene.sea.direction_rad, -360.0, 360.0, kDeg);
+  double scale = 1.0;
+  m.number("scale", scale, 1.0, 100.0);
+  if (scale != 1.0) scene = scene.froude_scaled(1.0 / scale);
+  scene = with_manifold_at(scene, rest.translation());
+  return {std::make_shared<SeaManifoldMotion>(scene, sea::StreamingOptions{}, seed),
+          std::make_shared<const sea::Scene>(scene)};
+}
+
+// The planner's numeric settings of a `planning` section (both file kinds).
+void parse_planner_settings(const Section& p, int& horizon, int& steps, double& lambda,
+                            double& terminal_weight, int& max_iterations) {
+  p.integer("horizon", horizon, 1, 32);
+  p.integer("steps", steps, 1, 1000);
+  p.number("lambda", lambda, 0.0, 1e6);
+  p.number("terminal_weight", terminal_weight, 0.0, 1e6);
+  p.integer("max_iterations", max_iterations, 0, 1000);
+}
+
+std::string read_scenario_text(const std::string& path, const std::vector<std::string>& names) {
+  std::ifstream in(path);
+  if (!in) {
+    std::string known;
+    for (const auto& n : names) known += " " + n;
+    throw std::invalid_argument("scenario '" + path +
+                                "' is neither a readable file nor a built-in name (" + known + " )");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+YAML::Node load_yaml(std::string_view text, const std::string& source) {
+  try {
+    return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(source + ":" + std::to_string(e.mark.line + 1) +
                                 ": not valid YAML: " + e.msg);
   }
+}
+
+}  // namespace
+
+ConnectionScenario parse_connection_scenario(std::string_view text, const std::string& source,
+                                             const std::filesystem::path& data_dir) {
+  const YAML::Node doc = load_yaml(text, source);
   const Section top(doc, "", source,
                     {"name", "description", "base", "arm", "seed", "duration_s",
                      "controller_period_s", "motion", "planning", "procedure", "sensors",
@@ -126,59 +214,10 @@ ConnectionScenario parse_connection_scenario(std::string_view text, const std::s
   top.number("controller_period_s", s.controller_period_s, 1e-4, 1.0);
 
   if (top.has("motion")) {
-    const Section m = top.child("motion", {"type", "amplitude_y_m", "amplitude_z_m",
-                                           "frequency_y_hz", "frequency_z_hz", "hs_m", "period_s",
-                                           "period_kind", "gamma", "direction_deg", "scale",
-                                           "vessels"});
-    std::string type;
-    m.get("type", type);
-    const kin::ArmModel arm = kin::load_builtin_loading_arm(s.arm);
-    Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
-    rest.translation() = arm.flanging_area.center_m();
-    if (type == "sine") {
-      SineMotionParameters p;
-      m.number("amplitude_y_m", p.amplitude_y_m, 0.0, 10.0);
-      m.number("amplitude_z_m", p.amplitude_z_m, 0.0, 10.0);
-      m.number("frequency_y_hz", p.frequency_y_hz, 0.0, 2.0);
-      m.number("frequency_z_hz", p.frequency_z_hz, 0.0, 2.0);
-      s.motion = std::make_shared<SineManifoldMotion>(rest, p);
-      s.scene.reset();
-    } else if (type == "sea") {
-      std::string vessels = "parametric";
-      m.get("vessels", vessels);
-      sea::VesselModelSource src;
-      try {
-        src = sea::vessel_model_source_from_string(vessels);
-      } catch (const std::exception& e) {
-        m.fail("vessels", std::string("= '") + vessels + "': " + e.what());
-      }
-      sea::Scene scene = sea::reference_scene(src, data_dir);
-      m.number("hs_m", scene.sea.hs_m, 0.1, 15.0);
-      m.number("period_s", scene.sea.period_s, 2.0, 30.0);
-      if (m.has("period_kind")) {
-        std::string kind;
-        m.get("period_kind", kind);
-        try {
-          scene.sea.period_kind = sea::period_kind_from_string(kind);
-        } catch (const std::exception& e) {
-          m.fail("period_kind", "= '" + kind + "': expected tp, tz or t1");
-        }
-      }
-      if (m.has("gamma")) {
-        double g = 1.0;
-        m.number("gamma", g, 1.0, 7.0);
-        scene.sea.gamma = g;
-      }
-      m.number("direction_deg", scene.sea.direction_rad, -360.0, 360.0, kDeg);
-      double scale = 1.0;
-      m.number("scale", scale, 1.0, 100.0);
-      if (scale != 1.0) scene = scene.froude_scaled(1.0 / scale);
-      scene = with_manifold_at(scene, rest.translation());
-      s.motion = std::make_shared<SeaManifoldMotion>(scene, sea::StreamingOptions{}, seed);
-      s.scene = std::make_shared<const sea::Scene>(scene);
-    } else {
-      m.fail("type", "= '" + type + "': expected sine or sea");
-    }
+    const Section m = top.child("motion", kMotionKeys);
+    const ParsedMotion motion = parse_motion(m, s.arm, seed, data_dir);
+    s.motion = motion.motion;
+    s.scene = motion.scene;
   }
   if (top.has("planning")) {
     const Section p = top.child("planning", {"planner", "reference", "predictor", "model",
@@ -210,11 +249,8 @@ ConnectionScenario parse_connection_scenario(std::string_view text, const std::s
       }
     }
     p.get("model", s.predictor_model);
-    p.integer("horizon", s.horizon, 1, 32);
-    p.integer("steps", s.planning_steps, 1, 1000);
-    p.number("lambda", s.lambda, 0.0, 1e6);
-    p.number("terminal_weight", s.terminal_weight, 0.0, 1e6);
-    p.integer("max_iterations", s.max_iterations, 0, 1000);
+    parse_planner_settings(p, s.horizon, s.planning_steps, s.lambda, s.terminal_weight,
+                           s.max_iterations);
   }
   if (top.has("procedure")) {
     connect::ProcedureOptions& o = s.procedure;
@@ -322,16 +358,61 @@ ConnectionScenario load_connection_scenario(const std::string& file_or_name,
   if (std::find(names.begin(), names.end(), file_or_name) != names.end()) {
     return builtin_connection_scenario(file_or_name);
   }
-  std::ifstream in(file_or_name);
-  if (!in) {
-    std::string known;
-    for (const auto& n : names) known += " " + n;
-    throw std::invalid_argument("scenario '" + file_or_name +
-                                "' is neither a readable file nor a built-in name (" + known + " )");
+  return parse_connection_scenario(read_scenario_text(file_or_name, names), file_or_name, data_dir);
+}
+
+PursuitScenario parse_pursuit_scenario(std::string_view text, const std::string& source,
+                                       std::uint64_t seed, const std::filesystem::path& data_dir) {
+  const YAML::Node doc = load_yaml(text, source);
+  const Section top(doc, "", source,
+                    {"name", "description", "base", "arm", "seed", "duration_s", "warmup_s",
+                     "controller_period_s", "pursuit_distance_m", "motion", "planning"});
+  top.get("seed", seed);
+  std::string base = "olaf-sine";
+  top.get("base", base);
+  PursuitScenario s;
+  try {
+    s = builtin_pursuit_scenario(base, seed);
+  } catch (const std::invalid_argument& e) {
+    top.fail("base", std::string("names no built-in pursuit scenario: ") + e.what());
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_connection_scenario(text.str(), file_or_name, data_dir);
+  s.seed = seed;
+  top.get("name", s.name);
+  if (top.has("arm")) {
+    top.get("arm", s.arm);
+    if (s.arm != "dcma" && s.arm != "olaf") top.fail("arm", "= '" + s.arm + "': expected dcma or olaf");
+  }
+  top.number("duration_s", s.duration_s, 1.0, 1e6);
+  top.number("warmup_s", s.warmup_s, 0.0, 1e6);
+  top.number("controller_period_s", s.controller_period_s, 1e-4, 1.0);
+  top.number("pursuit_distance_m", s.distance_m, 0.0, 20.0);
+  if (top.has("motion")) {
+    const ParsedMotion motion = parse_motion(top.child("motion", kMotionKeys), s.arm, seed, data_dir);
+    s.motion = motion.motion;
+    s.scene = motion.scene;
+  }
+  if (top.has("planning")) {
+    const Section p = top.child("planning", {"horizon", "steps", "lambda", "terminal_weight",
+                                             "max_iterations"});
+    parse_planner_settings(p, s.horizon, s.planning_steps, s.lambda, s.terminal_weight,
+                           s.max_iterations);
+  }
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  return s;
+}
+
+PursuitScenario load_pursuit_scenario(const std::string& file_or_name, std::uint64_t seed,
+                                      const std::filesystem::path& data_dir) {
+  const auto names = builtin_pursuit_scenario_names();
+  if (std::find(names.begin(), names.end(), file_or_name) != names.end()) {
+    return builtin_pursuit_scenario(file_or_name, seed);
+  }
+  return parse_pursuit_scenario(read_scenario_text(file_or_name, names), file_or_name, seed,
+                                data_dir);
 }
 
 }  // namespace mla::sim

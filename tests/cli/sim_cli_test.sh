@@ -65,6 +65,29 @@ for key in ("x_err_max_m", "x_err_rms_m", "x_err_p95_m", "joint_err_max_deg", "s
             "solve_ms_p99", "solve_ms_max", "iterations_mean", "fallbacks", "limit_violations"):
     assert key in m, key
 assert m["limit_violations"] == 0 and m["x_err_max_m"] < m["tolerance_m"], m
+for joint in ("phi", "alpha", "beta", "gamma"):
+    assert set(m["target_demand_ratio"][joint]) == {"velocity", "acceleration", "jerk"}, joint
+assert m["target_within_limits_fraction"] == 1.0, m  # the thesis' sine is within the limits
 print("pursuit ok")
 PY
+
+# 5. A pursuit scenario file (here the sea the OLAF can follow) and a bad one.
+printf 'base: olaf-reference-sea\nmotion: {type: sea, hs_m: 0.15, scale: 4}\nseed: 4\n' \
+  > "$work/pursuit.yaml"
+"$mla" pursuit --scenario "$work/pursuit.yaml" --planner predictive --duration 60 --horizon 6 \
+  --out "$work/pursuit-file" > "$work/pursuit-file.txt"
+grep -q "target demand" "$work/pursuit-file.txt" || fail "no target demand printed"
+/usr/bin/python3 - "$work/pursuit-file/metrics.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+assert m["seed"] == 4 and m["horizon"] == 6, m
+assert m["limit_violations"] == 0 and m["x_err_max_m"] < m["tolerance_m"], m
+PY
+printf 'base: olaf-reference-sea\nmotion: {type: sea, hs_m: -1}\n' > "$work/bad-pursuit.yaml"
+set +e
+"$mla" pursuit --scenario "$work/bad-pursuit.yaml" --out "$work/bad-pursuit" 2> "$work/bad-pursuit.txt"
+status=$?
+set -e
+[[ $status -eq 2 ]] || fail "bad pursuit scenario exit status $status"
+grep -q "motion.hs_m = -1 is out of range" "$work/bad-pursuit.txt" || fail "bad value not named"
 echo "sim cli ok"

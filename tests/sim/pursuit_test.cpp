@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "mla/kin/arm_file.hpp"
 #include "mla/sim/pursuit_report.hpp"
+#include "mla/sim/scenario_file.hpp"
 #include "mla/sim/pose_prediction.hpp"
 #include "mla/sea/scene.hpp"
 
@@ -120,20 +122,22 @@ TEST(Pursuit, BadScenarioIsRejectedNamingTheField) {
 namespace mla::sim {
 namespace {
 
-// A sea the OLAF can follow (Hs 0.6 m full scale, Froude-scaled to 1/4): the predicted
-// reference (ridge predictor trained on an independent record of the same sea) costs some
-// accuracy against the perfect future, and persistence (the prediction skill reference) more.
+// A sea the OLAF can follow: Hs 0.15 m full scale, Froude-scaled to 1/4, where every joint
+// target stays within the joint limits (target demand <= 1). There the targets hold:
+// <= 5 mm with the perfect future, <= 10 mm with the predicted reference (ridge predictor trained
+// on an independent record of the same sea); persistence (the prediction skill reference) and
+// reactive tracking do much worse.
 TEST(Pursuit, PredictedReferenceAgainstOracle) {
   const kin::ArmModel arm = kin::load_builtin_loading_arm("olaf");
   sea::Scene scene = sea::reference_scene();
-  scene.sea.hs_m = 0.3;
+  scene.sea.hs_m = 0.15;
   scene = with_manifold_at(scene.froude_scaled(0.25), arm.flanging_area.center_m());
   PursuitScenario s = builtin_pursuit_scenario("olaf-sine");
   s.name = "olaf-gentle-sea";
   s.motion = std::make_shared<SeaManifoldMotion>(scene, sea::StreamingOptions{}, 5);
   s.scene = std::make_shared<const sea::Scene>(scene);
-  s.duration_s = 240.0;
-  s.warmup_s = 60.0;  // the predictor needs N_i = 100 samples of history (40 s at 1/4 scale)
+  s.duration_s = 600.0;
+  s.warmup_s = 20.0;  // + the predictor's N_i = 100 samples of history (40 s at 1/4 scale)
   predict::PredictorShape shape;
   shape.tn_s = 0.4;
   PosePrediction linear(train_scene_predictor(scene, predict::PredictorKind::Linear, shape,
@@ -145,16 +149,116 @@ TEST(Pursuit, PredictedReferenceAgainstOracle) {
   const PursuitResult held =
       run_pursuit(s, PlannerKind::Predictive, ReferenceKind::Predicted, &persistence);
   const PursuitResult reactive = run_pursuit(s, PlannerKind::Reactive, ReferenceKind::Oracle);
-  std::printf("gentle sea, max X_err: oracle %.4f m, linear prediction %.4f m, persistence "
+  std::printf("followable sea, max X_err: oracle %.4f m, linear prediction %.4f m, persistence "
               "%.4f m, reactive %.4f m\n",
               oracle.metrics.x_err_max_m, predicted.metrics.x_err_max_m,
               held.metrics.x_err_max_m, reactive.metrics.x_err_max_m);
+  EXPECT_EQ(oracle.metrics.target_demand.within_limits_fraction, 1.0);
+  EXPECT_LE(oracle.metrics.x_err_max_m, 0.005);
+  EXPECT_LE(predicted.metrics.x_err_max_m, 0.010);
   EXPECT_LE(oracle.metrics.x_err_rms_m, predicted.metrics.x_err_rms_m);
   EXPECT_LT(predicted.metrics.x_err_rms_m, held.metrics.x_err_rms_m);
   EXPECT_LT(predicted.metrics.x_err_rms_m, reactive.metrics.x_err_rms_m);
   for (const PursuitResult* r : {&oracle, &predicted, &held, &reactive}) {
     EXPECT_EQ(r->metrics.limit_violations, 0);
   }
+}
+
+
+// The thesis' reference sea, Froude-scaled for the OLAF, asks the joints for far more than
+// Table 5.5 allows (the inboard joint's target needs several times its jerk limit), so no
+// planner can meet the 5 mm there; what predictive planning must still do is never
+// be worse than reactive tracking (no limit cycle: the OLAF horizon of 8 periods).
+TEST(Pursuit, ReferenceSeaExceedsTheOlafLimitsAndPlanningStillHelps) {
+  PursuitScenario s = builtin_pursuit_scenario("olaf-reference-sea");
+  s.duration_s = 300.0;
+  const PursuitResult reactive = run_pursuit(s, PlannerKind::Reactive, ReferenceKind::Oracle);
+  const PursuitResult predictive = run_pursuit(s, PlannerKind::Predictive, ReferenceKind::Oracle);
+  const TargetDemand& d = reactive.metrics.target_demand;
+  std::printf("OLAF reference sea: alpha demand v %.2f a %.2f j %.2f, within limits %.1f %%; "
+              "max X_err reactive %.3f m, predictive %.3f m\n",
+              d.velocity_ratio[1], d.acceleration_ratio[1], d.jerk_ratio[1],
+              100.0 * d.within_limits_fraction, reactive.metrics.x_err_max_m,
+              predictive.metrics.x_err_max_m);
+  EXPECT_GT(d.jerk_ratio[1], 4.0);
+  EXPECT_GT(d.velocity_ratio[1], 1.0);
+  EXPECT_LT(d.within_limits_fraction, 0.5);
+  EXPECT_LT(predictive.metrics.x_err_max_m, reactive.metrics.x_err_max_m);
+  EXPECT_LT(predictive.metrics.x_err_rms_m, reactive.metrics.x_err_rms_m);
+  EXPECT_EQ(predictive.metrics.limit_violations, 0);
+}
+
+// Closed form: a sine target A sin(w t) has |v| = A w, |a| = A w^2, |j| = A w^3 at most, and
+// with the jerk at twice its limit it is within the limits where |sin| <= 1/2 (or |cos|):
+// a third of the time.
+TEST(Pursuit, TargetDemandOfASineMatchesTheClosedForm) {
+  const double A = 0.02, w = 1.3, dt = 0.01;
+  std::array<otg::Limits, 4> limits;
+  for (auto& l : limits) l = {1.0, 1.0, 1.0, 1.0};
+  limits[1] = {4.0 * A * w, 4.0 * A * w * w, 4.0 * A * w * w, 0.5 * A * w * w * w};
+  std::array<std::vector<double>, 4> q;
+  const int n = static_cast<int>(std::lround(200.0 * 2.0 * std::numbers::pi / w / dt));
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < 4; ++j) q[j].push_back(j == 1 ? A * std::sin(w * i * dt) : 0.3);
+  }
+  const TargetDemand d = target_demand(q, dt, limits);
+  EXPECT_NEAR(d.velocity_ratio[1], 0.25, 0.25 * 1e-3);
+  EXPECT_NEAR(d.acceleration_ratio[1], 0.25, 0.25 * 1e-3);
+  EXPECT_NEAR(d.jerk_ratio[1], 2.0, 2.0 * 1e-3);
+  EXPECT_NEAR(d.within_limits_fraction, 1.0 / 3.0, 2e-3);
+  EXPECT_EQ(d.velocity_ratio[0], 0.0);
+  // The window start counts: from the middle on, the same maxima.
+  EXPECT_NEAR(target_demand(q, dt, limits, q[1].size() / 2).jerk_ratio[1], 2.0, 2e-3);
+}
+
+
+// A pursuit scenario file starts from a built-in one and overrides some keys; a bad key, type or
+// value is an error naming the file, the line and the key.
+TEST(Pursuit, ScenarioFilesOverrideTheBuiltInOnes) {
+  const PursuitScenario builtin = builtin_pursuit_scenario("olaf-reference-sea", 3);
+  const PursuitScenario same = parse_pursuit_scenario("base: olaf-reference-sea\n", "same.yaml", 3);
+  EXPECT_EQ(same.horizon, builtin.horizon);
+  EXPECT_EQ(same.planning_steps, builtin.planning_steps);
+  EXPECT_EQ(same.seed, 3u);
+  EXPECT_EQ(same.motion->at(12.3).X_0m.translation(), builtin.motion->at(12.3).X_0m.translation());
+
+  const PursuitScenario file = parse_pursuit_scenario(
+      "base: olaf-reference-sea\nseed: 9\nduration_s: 120\nwarmup_s: 10\n"
+      "motion: {type: sea, hs_m: 0.5, scale: 4}\nplanning: {horizon: 5, steps: 20}\n",
+      "file.yaml", 1);
+  EXPECT_EQ(file.seed, 9u);
+  EXPECT_EQ(file.duration_s, 120.0);
+  EXPECT_EQ(file.warmup_s, 10.0);
+  EXPECT_EQ(file.horizon, 5);
+  EXPECT_EQ(file.planning_steps, 20);
+  ASSERT_TRUE(file.scene);
+  EXPECT_NEAR(file.scene->sea.hs_m, 0.5 / 4.0, 1e-12);  // Froude-scaled to 1/4
+  const PursuitScenario sine = parse_pursuit_scenario(
+      "base: dcma-sine\nmotion: {type: sine, amplitude_y_m: 0.1, frequency_y_hz: 0.02}\n",
+      "sine.yaml", 1);
+  EXPECT_FALSE(sine.scene);
+  EXPECT_EQ(sine.arm, "dcma");
+
+  auto expect_error = [](const std::string& text, const std::string& what) {
+    try {
+      (void)parse_pursuit_scenario(text, "bad.yaml", 1);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+    }
+  };
+  expect_error("base: olaf-typo\n", "base names no built-in pursuit scenario");
+  expect_error("base: olaf-sine\nhorizon: 4\n", "horizon is not a known key");
+  expect_error("planning: {horizon: 99}\n", "planning.horizon = 99 is out of range");
+  expect_error("planning: {steps: fast}\n", "planning.steps has the wrong type");
+  expect_error("motion: {type: sea, hs_m: .nan}\n", "motion.hs_m");
+  expect_error("motion: {type: waves}\n", "motion.type = 'waves'");
+  expect_error("warmup_s: 500\nduration_s: 100\n", "warmup_s");
+  expect_error("arm: kuka\n", "arm = 'kuka'");
+  expect_error("duration_s: [1, 2\n", "not valid YAML");
+  EXPECT_THROW((void)load_pursuit_scenario("no/such/file.yaml", 1), std::invalid_argument);
+  EXPECT_EQ(load_pursuit_scenario("dcma-sine", 1).arm, "dcma");
 }
 
 }  // namespace

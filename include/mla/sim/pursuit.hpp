@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mla/kin/loading_arm.hpp"
+#include "mla/otg/types.hpp"
 #include "mla/sim/manifold_motion.hpp"
 #include "mla/sim/pose_prediction.hpp"
 
@@ -32,6 +33,7 @@ enum class ReferenceKind { Oracle, Predicted };
 struct PursuitScenario {
   std::string name;
   std::string arm = "olaf";                   // built-in arm file (dcma, olaf)
+  std::uint64_t seed = 1;                     // of the sea state (a predictor trains on seed + 1000)
   std::shared_ptr<const ManifoldMotion> motion;
   std::shared_ptr<const sea::Scene> scene;  // the sea scene behind `motion` (null: sine)
   double duration_s = 300.0;
@@ -69,6 +71,22 @@ struct PursuitSeries {
   std::vector<double> manifold_y_m, manifold_z_m;  // manifold position in R_0
 };
 
+// How hard the target is to follow: for each joint, the largest |d^n q_t / dt^n| (n = 1, 2, 3)
+// of its target over the statistics window divided by the joint's limit (v_max, a_max, j_max).
+// A ratio above 1 means no motion within the limits can track the target exactly there,
+// whatever the planner and the prediction.
+struct TargetDemand {
+  std::array<double, 4> velocity_ratio{}, acceleration_ratio{}, jerk_ratio{};
+  // Fraction of the window's samples where every joint's target is within all its limits.
+  double within_limits_fraction = 1.0;
+};
+
+// The demand of the targets `q_target` (per joint, sampled every `dt_s` seconds) against
+// `limits`, over the samples from index `first` on; derivatives by central differences.
+[[nodiscard]] TargetDemand target_demand(const std::array<std::vector<double>, 4>& q_target,
+                                         double dt_s, const std::array<otg::Limits, 4>& limits,
+                                         std::size_t first = 0);
+
 struct PursuitMetrics {
   double x_err_max_m = 0.0, x_err_rms_m = 0.0, x_err_p95_m = 0.0;
   std::array<double, 4> joint_err_max_rad{};
@@ -79,6 +97,7 @@ struct PursuitMetrics {
   long ik_failures = 0;       // targets the IK could not solve (the previous target is held)
   long plans = 0;
   double tolerance_m = 0.0;   // the arm's coupler tolerance
+  TargetDemand target_demand;
 };
 
 struct PursuitResult {

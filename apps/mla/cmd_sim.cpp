@@ -2,6 +2,7 @@
 //   mla pursuit --scenario NAME|FILE --planner reactive|feedforward|predictive
 //               --reference oracle|predicted [--seed N] --out DIR
 #include <cmath>
+#include <numbers>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -94,7 +95,13 @@ mla::cli::CommandRegistration reg{
           std::cout << ' ' << mla::sim::kActuatedJointNames[k] << ' ' << d.velocity_ratio[k] << ' '
                     << d.acceleration_ratio[k] << ' ' << d.jerk_ratio[k] << ';';
         }
-        std::cout << " within limits " << 100.0 * d.within_limits_fraction << " % of the time\n";
+        std::cout << " within limits " << 100.0 * d.within_limits_fraction << " % of the time\n"
+                  << "joint error lower bound (any motion within v_max) [deg]:";
+        for (int k = 0; k < 4; ++k) {
+          std::cout << ' ' << mla::sim::kActuatedJointNames[k] << ' '
+                    << d.error_lower_bound_rad[k] * 180.0 / std::numbers::pi;
+        }
+        std::cout << '\n';
         return 0;
       });
     }};

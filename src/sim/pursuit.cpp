@@ -113,6 +113,18 @@ TargetDemand target_demand(const std::array<std::vector<double>, 4>& q_target, d
     ++counted;
   }
   d.within_limits_fraction = static_cast<double>(within) / static_cast<double>(counted);
+  const auto max_lag = static_cast<std::size_t>(TargetDemand::kLowerBoundWindowS / h);
+  for (int j = 0; j < 4; ++j) {
+    const std::vector<double>& q = q_target[j];
+    double bound = 0.0;
+    for (std::size_t lag = 1; lag <= max_lag && first + lag < n; ++lag) {
+      const double travel = limits[j].v_max * static_cast<double>(lag) * h;
+      for (std::size_t i = first; i + lag < n; ++i) {
+        bound = std::max(bound, std::fabs(q[i + lag] - q[i]) - travel);
+      }
+    }
+    d.error_lower_bound_rad[j] = 0.5 * bound;
+  }
   return d;
 }
 

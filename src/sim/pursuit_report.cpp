@@ -52,6 +52,9 @@ std::string pursuit_metrics_json(const PursuitResult& r, std::uint64_t seed) {
   }
   j["target_demand_ratio"] = demand;
   j["target_within_limits_fraction"] = d.within_limits_fraction;
+  nlohmann::json bound;
+  for (int k = 0; k < 4; ++k) bound[kActuatedJointNames[k]] = d.error_lower_bound_rad[k] * kDeg;
+  j["joint_err_lower_bound_deg"] = bound;
   return j.dump(2);
 }
 

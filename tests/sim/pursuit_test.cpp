@@ -175,16 +175,24 @@ TEST(Pursuit, ReferenceSeaExceedsTheOlafLimitsAndPlanningStillHelps) {
   const PursuitResult reactive = run_pursuit(s, PlannerKind::Reactive, ReferenceKind::Oracle);
   const PursuitResult predictive = run_pursuit(s, PlannerKind::Predictive, ReferenceKind::Oracle);
   const TargetDemand& d = reactive.metrics.target_demand;
-  std::printf("OLAF reference sea: alpha demand v %.2f a %.2f j %.2f, within limits %.1f %%; "
-              "max X_err reactive %.3f m, predictive %.3f m\n",
+  std::printf("OLAF reference sea: alpha demand v %.2f a %.2f j %.2f, within limits %.1f %%, "
+              "alpha error >= %.2f deg; max X_err reactive %.3f m, predictive %.3f m\n",
               d.velocity_ratio[1], d.acceleration_ratio[1], d.jerk_ratio[1],
-              100.0 * d.within_limits_fraction, reactive.metrics.x_err_max_m,
-              predictive.metrics.x_err_max_m);
+              100.0 * d.within_limits_fraction, d.error_lower_bound_rad[1] * 180.0 / std::numbers::pi,
+              reactive.metrics.x_err_max_m, predictive.metrics.x_err_max_m);
   EXPECT_GT(d.jerk_ratio[1], 4.0);
   EXPECT_GT(d.velocity_ratio[1], 1.0);
   EXPECT_LT(d.within_limits_fraction, 0.5);
   EXPECT_LT(predictive.metrics.x_err_max_m, reactive.metrics.x_err_max_m);
   EXPECT_LT(predictive.metrics.x_err_rms_m, reactive.metrics.x_err_rms_m);
+  // The lower bound holds for both (it holds for any motion within v_max) and is large: several
+  // degrees on the inboard and outboard joints, i.e. decimetres at the coupler.
+  for (int j = 0; j < 4; ++j) {
+    for (const PursuitResult* r : {&reactive, &predictive}) {
+      EXPECT_GE(r->metrics.joint_err_max_rad[j], d.error_lower_bound_rad[j]) << j;
+    }
+  }
+  EXPECT_GT(d.error_lower_bound_rad[1], 2.0 * std::numbers::pi / 180.0);
   EXPECT_EQ(predictive.metrics.limit_violations, 0);
 }
 
@@ -192,12 +200,12 @@ TEST(Pursuit, ReferenceSeaExceedsTheOlafLimitsAndPlanningStillHelps) {
 // with the jerk at twice its limit it is within the limits where |sin| <= 1/2 (or |cos|):
 // a third of the time.
 TEST(Pursuit, TargetDemandOfASineMatchesTheClosedForm) {
-  const double A = 0.02, w = 1.3, dt = 0.01;
+  const double A = 0.02, w = 1.3, dt = 0.02;
   std::array<otg::Limits, 4> limits;
   for (auto& l : limits) l = {1.0, 1.0, 1.0, 1.0};
   limits[1] = {4.0 * A * w, 4.0 * A * w * w, 4.0 * A * w * w, 0.5 * A * w * w * w};
   std::array<std::vector<double>, 4> q;
-  const int n = static_cast<int>(std::lround(200.0 * 2.0 * std::numbers::pi / w / dt));
+  const int n = static_cast<int>(std::lround(60.0 * 2.0 * std::numbers::pi / w / dt));
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 4; ++j) q[j].push_back(j == 1 ? A * std::sin(w * i * dt) : 0.3);
   }
@@ -207,6 +215,17 @@ TEST(Pursuit, TargetDemandOfASineMatchesTheClosedForm) {
   EXPECT_NEAR(d.jerk_ratio[1], 2.0, 2.0 * 1e-3);
   EXPECT_NEAR(d.within_limits_fraction, 1.0 / 3.0, 2e-3);
   EXPECT_EQ(d.velocity_ratio[0], 0.0);
+  // Velocity lower bound: the best pair of instants straddles a zero crossing, 2 tau apart with
+  // cos(w tau) = v_max / (A w): max |e| >= A sin(w tau) - v_max tau. Here v_max is 1/4 of the
+  // target's peak velocity.
+  {
+    auto slow = limits;
+    slow[1].v_max = 0.25 * A * w;
+    const double tau = std::acos(0.25) / w;
+    const double expected = A * std::sin(w * tau) - slow[1].v_max * tau;
+    EXPECT_NEAR(target_demand(q, dt, slow).error_lower_bound_rad[1], expected, 1e-3 * expected);
+    EXPECT_EQ(d.error_lower_bound_rad[1], 0.0);  // within v_max: no bound
+  }
   // The window start counts: from the middle on, the same maxima.
   EXPECT_NEAR(target_demand(q, dt, limits, q[1].size() / 2).jerk_ratio[1], 2.0, 2e-3);
 }

@@ -79,6 +79,12 @@ struct TargetDemand {
   std::array<double, 4> velocity_ratio{}, acceleration_ratio{}, jerk_ratio{};
   // Fraction of the window's samples where every joint's target is within all its limits.
   double within_limits_fraction = 1.0;
+  // A lower bound on the largest |q - q_t| of ANY joint motion within its velocity limit [rad]:
+  // for two instants s < t, |q_t(t) - q_t(s)| <= v_max (t - s) + |e(t)| + |e(s)|, so
+  // max |e| >= (|q_t(t) - q_t(s)| - v_max (t - s)) / 2, maximized over pairs at most
+  // kLowerBoundWindowS apart. No planner or prediction can do better than this.
+  std::array<double, 4> error_lower_bound_rad{};
+  static constexpr double kLowerBoundWindowS = 30.0;
 };
 
 // The demand of the targets `q_target` (per joint, sampled every `dt_s` seconds) against

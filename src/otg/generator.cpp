@@ -9,7 +9,6 @@
 namespace mla::otg {
 namespace {
 
-using detail::braking_stage;
 using detail::first_stage;
 using detail::Motion;
 using detail::natural_velocity;
@@ -33,11 +32,19 @@ Frame make_frame(int s, const Motion& m, double target, const Limits& l) {
           1e-15 * std::fabs(distance) + 1e-300};
 }
 
+// Durations [s] of the stages of an AL profile (Sec. 4.1): acceleration Ta, cruise Tv and
+// deceleration Td, and the deceleration filter length Tjd; the jerk-limited profile lasts
+// Ta + Tv + Td + Tjd.
+struct AlStages {
+  double ta = 0.0, tv = 0.0, td = 0.0, tjd = 0.0;
+};
+
 // The candidate profile of one family: pieces after the recovery stage, and its description.
 struct Candidate {
   Pieces pieces;
   double time = kInf;
   ProfileInfo info;
+  AlStages stages;  // family 1 (build_f1) only
 };
 
 // --- Family 1: first stage to a cruise velocity vp >= 0, cruise, final braking (Types I-IV).
@@ -80,21 +87,29 @@ ProfileType classify(bool cruise, bool first_saturated, bool brake_saturated) no
   return brake_saturated ? ProfileType::TypeIVa : ProfileType::TypeIVc;
 }
 
-// Builds family 1 at cruise velocity vp with `cruise_s` seconds of cruise.
-void build_f1(const Frame& f, int s, double vp, double cruise_s, Candidate& c) noexcept {
+// Builds family 1 at cruise velocity vp with `cruise_s` seconds of cruise, from its two stages
+// (first_stage_metrics and braking_metrics at vp).
+void build_f1(int s, double vp, double cruise_s, const detail::StageMetrics& first,
+              const detail::StageMetrics& brake, Candidate& c) noexcept {
   c.pieces.count = 0;
-  double peak = 0.0, peak_brake = 0.0;
-  const bool first_saturated = first_stage(f.v0, f.a0, vp, f.J, f.A, c.pieces, &peak);
+  first.append_to(c.pieces);
   c.pieces.add(cruise_s, 0.0);
-  const bool brake_saturated = braking_stage(vp, f.J, f.D, c.pieces, &peak_brake);
-  c.time = c.pieces.total_time();
+  brake.append_to(c.pieces);
+  c.time = first.time + cruise_s + brake.time;
   c.info = {};
   c.info.type = vp == 0.0 ? ProfileType::FullStop
-                          : classify(cruise_s > 0.0, first_saturated, brake_saturated);
+                          : classify(cruise_s > 0.0, first.saturated, brake.saturated);
   c.info.direction = s;
   c.info.cruise_velocity = s * vp;
-  c.info.peak_acceleration = s * peak;
-  c.info.peak_deceleration = s * peak_brake;
+  c.info.peak_acceleration = s * first.peak;
+  c.info.peak_deceleration = s * brake.peak;
+  c.stages = {first.ramp_in + first.hold, first.ramp_out + cruise_s, brake.ramp_in + brake.hold,
+              brake.ramp_in};
+}
+
+void build_f1(const Frame& f, int s, double vp, double cruise_s, Candidate& c) noexcept {
+  build_f1(s, vp, cruise_s, detail::first_stage_metrics(f.v0, f.a0, vp, f.J, f.A),
+           detail::braking_metrics(vp, f.J, f.D), c);
 }
 
 // Family 1 in direction s, cruise velocity in [v_low, V] (the displacement is increasing
@@ -103,9 +118,11 @@ bool family1(const Frame& f, int s, Candidate& c) noexcept {
   const double vn = natural_velocity(f.v0, f.a0, f.J);
   if (vn > f.V * (1.0 + 1e-9)) return false;
   const double v_low = std::clamp(vn, 0.0, f.V);  // (rounding may put vn a hair above V)
-  const double d_high = f1_displacement(f, f.V);
-  if (f.distance >= d_high) {
-    build_f1(f, s, f.V, (f.distance - d_high) / f.V, c);
+  const detail::StageMetrics first_high = detail::first_stage_metrics(f.v0, f.a0, f.V, f.J, f.A);
+  const detail::StageMetrics brake_high = detail::braking_metrics(f.V, f.J, f.D);
+  const double d_high = first_high.displacement + brake_high.displacement;
+  if (f.distance >= d_high) {  // cruise at v_max (Types I, III)
+    build_f1(s, f.V, (f.distance - d_high) / f.V, first_high, brake_high, c);
     return true;
   }
   const double d_low = f1_displacement(f, v_low);
@@ -244,12 +261,21 @@ Motion recover(const State& start, const Limits& l, Pieces& out) noexcept {
   return m;
 }
 
+// What solve_time_optimal found on the way that the time-fixed plan uses again.
+struct OptimumDetails {
+  Motion after_recovery;
+  int recovery_count = 0;           // how many of the pieces form the recovery stage
+  double stop_displacement = kInf;  // f1_displacement(up frame, 0) where computed, else kInf
+  AlStages stages;                  // of the optimum, when it is a family-1 profile
+};
+
 // Core of generate_time_optimal, after validation: fills pieces (recovery included), info.
 bool solve_time_optimal(const State& start, double target, const Limits& l, Pieces& pieces,
-                        ProfileInfo& info, Motion& after_recovery) noexcept {
-  pieces = {};
+                        ProfileInfo& info, OptimumDetails& details) noexcept {
+  pieces.count = 0;
   const Motion m = recover(start, l, pieces);
-  after_recovery = m;
+  details.after_recovery = m;
+  details.recovery_count = pieces.count;
   const double recovery_s = pieces.total_time();
   if (m.v == 0.0 && m.a == 0.0 && target == m.p) {
     info = {};
@@ -261,6 +287,7 @@ bool solve_time_optimal(const State& start, double target, const Limits& l, Piec
   if (l.a_max == l.d_max) {
     // Direction from the full-stop position (eq. 4.14); then exactly one family applies.
     const double d_stop = f1_displacement(up, 0.0);
+    details.stop_displacement = d_stop;
     const int s = up.distance >= d_stop ? 1 : -1;
     const Frame f = s > 0 ? up : make_frame(-1, m, target, l);
     // Within a few ulps of the positions, the target is the full-stop position (eq. 4.14).
@@ -280,8 +307,8 @@ bool solve_time_optimal(const State& start, double target, const Limits& l, Piec
     }
     if (!(best.time < kInf)) return false;
   }
-  for (int i = 0; i < best.pieces.count; ++i) best.pieces.jerk[i] *= best.info.direction;
-  pieces.append(best.pieces);
+  pieces.append(best.pieces, best.info.direction);
+  details.stages = best.stages;
   info = best.info;
   info.recovery_s = recovery_s;
   return true;
@@ -289,9 +316,9 @@ bool solve_time_optimal(const State& start, double target, const Limits& l, Piec
 
 void emit(const State& start, double target, const Pieces& pieces, const ProfileInfo& info,
           Trajectory& out) noexcept {
-  out.reset(start);
-  for (int i = 0; i < pieces.count; ++i) out.append(pieces.duration[i], pieces.jerk[i]);
-  out.finish(target, info);
+  const auto count = static_cast<std::size_t>(pieces.count);
+  (void)out.assign(start, std::span(pieces.duration).first(count),
+                   std::span(pieces.jerk).first(count), target, info);
 }
 
 Status duration_status(double duration) noexcept {
@@ -314,8 +341,10 @@ struct TimeFixedPlan {
   double v_top = 0.0, v_mid = 0.0, v_b = 0.0;
   double t_low = kInf, t_mid = kInf, t_b = kInf;
   bool upper = false;
+  bool mid_ready = false;    // t_mid computed (upper_region_end)
   bool lower_ready = false;  // v_b and t_b computed (plan_lower_region)
   bool scalable = false;     // the optimum is family 1 with a rising first stage (eq. 4.24)
+  AlStages optimum_stages;   // the optimum's (scalable only)
 };
 
 double cruise_room(const Frame& f, double v) noexcept { return f.distance - f1_displacement(f, v); }
@@ -327,19 +356,21 @@ double stretched_duration(const Frame& f, double v, Pieces* pieces) noexcept {
   const double cruise = (f.distance - first.displacement - brake.displacement) / v;
   if (pieces) {
     pieces->count = 0;
-    first_stage(f.v0, f.a0, v, f.J, f.A, *pieces);
+    first.append_to(*pieces);
     pieces->add(cruise, 0.0);
-    braking_stage(v, f.J, f.D, *pieces);
+    brake.append_to(*pieces);
   }
   return first.time + brake.time + cruise;
 }
 
 // `optimum` and `optimum_s` (its duration after the recovery stage) describe the time-optimal
 // solution: when it is a family-1 profile of the upper region, it is the top of the stretch.
+// `stop_displacement` is f1_displacement(up frame, 0) when already known, else kInf.
 bool plan_time_fixed(const Motion& m, double target, const Limits& l, const ProfileInfo& optimum,
-                     double optimum_s, TimeFixedPlan& plan) noexcept {
+                     double optimum_s, double stop_displacement, TimeFixedPlan& plan) noexcept {
   const Frame up = make_frame(1, m, target, l);
-  plan.s = up.distance >= f1_displacement(up, 0.0) ? 1 : -1;
+  const double d_stop = stop_displacement < kInf ? stop_displacement : f1_displacement(up, 0.0);
+  plan.s = up.distance >= d_stop ? 1 : -1;
   plan.frame = plan.s > 0 ? up : make_frame(-1, m, target, l);
   const Frame& f = plan.frame;
   plan.v_mid = std::clamp(natural_velocity(f.v0, f.a0, f.J), 0.0, f.V);
@@ -362,9 +393,19 @@ bool plan_time_fixed(const Motion& m, double target, const Limits& l, const Prof
   if (plan.upper) {
     if (!(plan.v_top > 0.0)) return false;
     if (!(plan.t_low < kInf)) plan.t_low = stretched_duration(f, plan.v_top, nullptr);
-    plan.t_mid = plan.v_mid > 0.0 ? stretched_duration(f, plan.v_mid, nullptr) : kInf;
   }
   return plan.upper || plan.v_mid > 0.0;
+}
+
+// t_mid, the longest duration of the upper region; computed on demand, as only the fallback
+// (lowered vr) needs it.
+double upper_region_end(TimeFixedPlan& plan) noexcept {
+  if (!plan.mid_ready) {
+    plan.mid_ready = true;
+    plan.t_mid =
+        plan.upper && plan.v_mid > 0.0 ? stretched_duration(plan.frame, plan.v_mid, nullptr) : kInf;
+  }
+  return plan.t_mid;
 }
 
 // The lower region, computed when a duration beyond the upper region is asked for: the
@@ -405,109 +446,259 @@ void plan_lower_region(TimeFixedPlan& plan) noexcept {
   plan.t_b = plan.v_b > 0.0 ? stretched_duration(f, plan.v_b, nullptr) : kInf;
 }
 
-// The thesis' time-fixed profile (Sec. 4.4, eqs. 4.24-4.29): the stages of the optimum's AL
-// profile are scaled by alpha = (T - Tjd) / (Ta + Tv + Td) (eq. 4.24); the first stage keeps
-// the jerk at j_max, the deceleration stage keeps its filter length Tjd (Fig. 4.16); the
-// reached acceleration ar and deceleration dr then follow from closing the velocity (dr linear
-// in ar) and the position (a quadratic in ar, eq. 4.29; its three coefficients are obtained by
-// evaluating the closed profile at three values of ar, exact for a quadratic). False when no
-// root gives a valid profile (limits, stage lengths); the caller then lowers vr instead.
-bool thesis_time_scaling(const TimeFixedPlan& plan, double duration, Pieces& body,
-                         double& vr_out) noexcept {
-  if (!plan.scalable || !(duration > plan.t_low)) return false;
-  const Frame& f = plan.frame;
-  const double J = f.J, vp = plan.v_top;
-  // Stage times of the optimum.
-  double peak = std::sqrt(std::max(J * (vp - f.v0) + 0.5 * f.a0 * f.a0, 0.0));
-  double hold = 0.0;
-  if (peak >= f.A) {
-    peak = f.A;
-    hold = std::max((vp - f.v0 - (2.0 * f.A * f.A - f.a0 * f.a0) / (2.0 * J)) / f.A, 0.0);
+// The stage durations of the thesis' time-fixed profile (Sec. 4.4, eq. 4.24): the optimum's
+// AL stages Ta, Tv, Td scaled by alpha = (T - Tjd) / (Ta + Tv + Td), the deceleration filter
+// length Tjd kept (Fig. 4.16). False when alpha < 1 or there is no deceleration stage.
+bool scale_stages(const TimeFixedPlan& plan, double duration, AlStages& out) noexcept {
+  const AlStages& o = plan.optimum_stages;
+  const double alpha = (duration - o.tjd) / (o.ta + o.tv + o.td);
+  out = {alpha * o.ta, alpha * o.tv, alpha * o.td, o.tjd};
+  return out.td > 0.0 && alpha >= 1.0;
+}
+
+// One branch of the scaled profile, by the signs of the jerk in its two first ramps: the
+// acceleration goes from a0 to ar at jerk s1 J (s1 = sign(ar - a0)), holds ar until Ta, goes
+// back to 0 at jerk -s2 J (s2 = sign(ar)), the cruise lasts until Ta + Tv, then the braking
+// (ramps of Tjd to dr and back, dr = -vr / Td: the velocity closes). The thesis' profile is
+// the branch s1 = s2 = 1 (ar >= a0, ar >= 0); the others cover moving starts stretched so
+// far that ar must fall below a0 (s1 = -1) or below 0, a first stage that brakes (s2 = -1).
+struct ScalingBranch {
+  double s1 = 1.0, s2 = 1.0;
+  double lo = 0.0, hi = 0.0;  // interval of ar [m/s^2] where the signs hold
+};
+
+// Cruise velocity vr(ar) of a branch: v0 + the area of the first stage's acceleration.
+double scaled_cruise_velocity(const Frame& f, const AlStages& st, const ScalingBranch& b,
+                              double ar) noexcept {
+  return f.v0 - b.s1 * f.a0 * f.a0 / (2.0 * f.J) +
+         ar * (st.ta + b.s1 * f.a0 / f.J + (b.s2 - b.s1) * ar / (2.0 * f.J));
+}
+
+// Appends the pieces of a branch at ar to p, their jerks multiplied by `sign` (+1: in the
+// frame of the plan's direction s; s: in the axis' frame).
+void build_scaled(const Frame& f, const AlStages& st, const ScalingBranch& b, double ar, double dr,
+                  double sign, Pieces& p) noexcept {
+  const double t1 = b.s1 * (ar - f.a0) / f.J, t2 = b.s2 * ar / f.J;
+  const double j_brake = sign * dr / st.tjd;
+  p.add(t1, sign * b.s1 * f.J);
+  p.add(st.ta - t1, 0.0);
+  p.add(t2, -sign * b.s2 * f.J);
+  p.add(st.tv - t2, 0.0);
+  p.add(st.tjd, j_brake);
+  p.add(st.td - st.tjd, 0.0);
+  p.add(st.tjd, -j_brake);
+}
+
+// End position minus distance of a branch as a polynomial c2 ar^2 + c1 ar + c0. It is exactly
+// quadratic (eq. 4.29; the cubic terms of the ramps cancel): with S = Ta + Tv + T and
+// R = 2 Tv + Td + Tjd,
+//   P(ar) = -(s1 S - s2 R + 2 a0/J) / (4J) ar^2 + (Ta (Ta + R) + s1 a0 S/J + a0^2/J^2) / 2 ar
+//           + v0 S/2 - s1 a0^2 S/(4J) - a0^3/(6J^2) - distance
+// (obtained by integrating (T - t) a(t) over the trapezoids of the acceleration).
+struct Quadratic {
+  double c2 = 0.0, c1 = 0.0, c0 = 0.0;
+  double scale = 0.0;  // sum of the magnitudes of the terms that make up c0
+  [[nodiscard]] double at(double x) const noexcept { return c0 + x * (c1 + x * c2); }
+  // Sum of the magnitudes of the terms of at(x): its rounding error is a few 1e-16 of this.
+  [[nodiscard]] double magnitude(double x) const noexcept {
+    return scale + std::fabs(x) * (std::fabs(c1) + std::fabs(x * c2));
   }
-  const double t1_opt = std::max((peak - f.a0) / J, 0.0), t3_opt = peak / J;
-  const double d_peak = std::min(f.D, std::sqrt(J * vp));
-  const double tjd = d_peak / J;
-  const double hold_d = d_peak >= f.D ? std::max(vp / f.D - f.D / J, 0.0) : 0.0;
-  const double cruise = std::max(plan.t_low - (t1_opt + hold + t3_opt) - (2.0 * tjd + hold_d), 0.0);
-  const double ta_opt = t1_opt + hold, tv_opt = t3_opt + cruise, td_opt = tjd + hold_d;
-  const double alpha = (duration - tjd) / (ta_opt + tv_opt + td_opt);
-  const double ta = alpha * ta_opt, tv = alpha * tv_opt, td = alpha * td_opt;
-  if (!(td > 0.0) || !(alpha >= 1.0)) return false;
-  // Closing the velocity: dr = -(v0 - a0^2/(2J) + ar (ta + a0/J)) / td.
-  const double vr0 = f.v0 - f.a0 * f.a0 / (2.0 * J), vr1 = ta + f.a0 / J;
-  auto build = [&](double ar, Pieces& p) {
-    const double t1 = (ar - f.a0) / J;
-    const double dr = -(vr0 + ar * vr1) / td;
-    p.count = 0;
-    p.add(t1, J);
-    p.add(ta - t1, 0.0);
-    p.add(ar / J, -J);
-    p.add(tv - ar / J, 0.0);
-    p.add(tjd, dr / tjd);
-    p.add(td - tjd, 0.0);
-    p.add(tjd, -dr / tjd);
-    return dr;
-  };
-  auto end_position = [&](double ar) {
-    Pieces p;
-    build(ar, p);
-    return run(p, {0.0, f.v0, f.a0}).p;
-  };
-  const double lo = std::max(f.a0, 0.0), hi = f.A;
-  if (!(hi > lo)) return false;
-  // Quadratic through three evaluations: p(ar) = c2 ar^2 + c1 ar + c0.
-  const double x0 = lo, x1 = 0.5 * (lo + hi), x2 = hi;
-  const double y0 = end_position(x0), y1 = end_position(x1), y2 = end_position(x2);
-  const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1);
-  const double c2 = (d12 - d01) / (x2 - x0);
-  const double c1 = d01 - c2 * (x0 + x1);
-  const double c0 = y0 - x0 * (c1 + c2 * x0) - f.distance;
+};
+
+// P(ar) of every branch, split into the parts common to the branches and the parts that
+// change sign with s1 or s2.
+struct ScaledEndPosition {
+  Quadratic common, with_s1;
+  double c2_with_s2 = 0.0;
+  double scale = 0.0;  // Quadratic::scale
+
+  ScaledEndPosition(const Frame& f, const AlStages& st) noexcept {
+    const double J = f.J, a0 = f.a0, a0_j = a0 / J;
+    const double T = st.ta + st.tv + st.td + st.tjd;
+    const double S = st.ta + st.tv + T, R = 2.0 * st.tv + st.td + st.tjd;
+    common = {-a0_j / (2.0 * J), 0.5 * (st.ta * (st.ta + R) + a0_j * a0_j),
+              f.v0 * S / 2.0 - a0 * a0_j * a0_j / 6.0 - f.distance};
+    with_s1 = {-S / (4.0 * J), 0.5 * a0_j * S, -a0 * a0_j * S / 4.0};
+    c2_with_s2 = R / (4.0 * J);
+    scale = std::fabs(f.v0 * S) + std::fabs(a0 * a0_j * a0_j) + std::fabs(f.distance) +
+            std::fabs(with_s1.c0);
+  }
+  [[nodiscard]] Quadratic of(const ScalingBranch& b) const noexcept {
+    return {common.c2 + b.s1 * with_s1.c2 + b.s2 * c2_with_s2, common.c1 + b.s1 * with_s1.c1,
+            common.c0 + b.s1 * with_s1.c0, scale};
+  }
+};
+
+// The root ar of a branch (p: its end position) that gives a valid profile (limits, stage
+// lengths), if any: its pieces are appended to `out` in the axis' frame (direction `sign`).
+bool solve_scaled_branch(const Frame& f, const AlStages& st, const ScalingBranch& b,
+                         const Quadratic& p, double sign, Pieces& out, double& vr_out) noexcept {
+  if (!(b.hi >= b.lo)) return false;
   double roots[2];
   int n_roots = 0;
-  if (std::fabs(c2) <= 1e-14 * std::fabs(c1)) {
-    roots[n_roots++] = -c0 / c1;
+  if (std::fabs(p.c2) * (std::fabs(b.lo) + std::fabs(b.hi)) <= 1e-14 * std::fabs(p.c1)) {
+    if (p.c1 == 0.0) return false;
+    roots[n_roots++] = -p.c0 / p.c1;
   } else {
-    const double disc = c1 * c1 - 4.0 * c2 * c0;
+    const double disc = p.c1 * p.c1 - 4.0 * p.c2 * p.c0;
     if (disc < 0.0) return false;
-    const double q = -0.5 * (c1 + std::copysign(std::sqrt(disc), c1));
-    roots[n_roots++] = q / c2;
-    if (q != 0.0) roots[n_roots++] = c0 / q;
+    const double q = -0.5 * (p.c1 + std::copysign(std::sqrt(disc), p.c1));
+    roots[n_roots++] = q / p.c2;
+    if (q != 0.0) roots[n_roots++] = p.c0 / q;
   }
+  const double J = f.J, a0 = f.a0;
   const double eps = 1e-12;
+  const double a_tol = eps * (1.0 + f.A);
   for (int i = 0; i < n_roots; ++i) {
-    const double ar = std::clamp(roots[i], lo, hi);
-    if (std::fabs(ar - roots[i]) > eps * (1.0 + hi)) continue;
-    const double t1 = (ar - f.a0) / J;
-    const double dr = -(vr0 + ar * vr1) / td;
-    const double vr = vr0 + ar * vr1;
-    if (t1 > ta * (1 + eps) || ar / J > tv * (1 + eps) || tjd > td * (1 + eps)) continue;
-    if (dr > 0.0 || -dr > std::min(f.D, J * tjd) * (1 + eps) || vr < 0.0 || vr > f.V * (1 + eps)) {
+    if (!(roots[i] >= b.lo - a_tol && roots[i] <= b.hi + a_tol)) continue;
+    const double ar = std::clamp(roots[i], b.lo, b.hi);
+    const double t1 = b.s1 * (ar - a0) / J, t2 = b.s2 * ar / J;
+    if (t1 > st.ta * (1 + eps) || t2 > st.tv * (1 + eps)) continue;
+    const double vr = scaled_cruise_velocity(f, st, b, ar);
+    const double dr = -vr / st.td;
+    if (vr < 0.0 || vr > f.V * (1 + eps) || -dr > std::min(f.D, J * st.tjd) * (1 + eps)) {
       continue;
     }
-    build(ar, body);
-    const Motion end = run(body, {0.0, f.v0, f.a0});
-    if (std::fabs(end.p - f.distance) > 1e-9 * std::max(1.0, std::fabs(f.distance)) ||
-        std::fabs(end.v) > 1e-9 * f.V) {
-      continue;
+    // The end position misses the target by the rounding of P(ar) (a few ulps of its largest
+    // term) and by the integration of the pieces (an acceleration residue of a few ulps of
+    // |a0| or A held for up to T). When a bound on both is far below the tolerance, as in the
+    // common case, the profile is accepted as is; otherwise (long, tiny moves) it is integrated
+    // and checked, and the fallback takes over when it misses.
+    const double duration = st.ta + st.tv + st.td + st.tjd;
+    const double accuracy = 1e-9 * std::max(1.0, std::fabs(f.distance));
+    const double risk =
+        1e-15 * (p.magnitude(ar) + (std::fabs(a0) + f.A) * duration * duration + f.V * duration);
+    if (risk > 1e-3 * accuracy) {
+      Pieces body;
+      build_scaled(f, st, b, ar, dr, 1.0, body);
+      const Motion end = run(body, {0.0, f.v0, a0});
+      if (std::fabs(end.p - f.distance) > accuracy || std::fabs(end.v) > 1e-9 * f.V) continue;
     }
+    build_scaled(f, st, b, ar, dr, sign, out);
     vr_out = vr;
     return true;
   }
   return false;
 }
 
+// The thesis' time-fixed profile (Sec. 4.4, eqs. 4.24-4.29): the stages of the optimum's AL
+// profile are scaled by alpha (eq. 4.24); the first stage keeps the jerk at j_max, the
+// deceleration stage keeps its filter length Tjd (Fig. 4.16); the reached acceleration ar and
+// deceleration dr then follow from closing the velocity (dr linear in vr) and the position (a
+// quadratic in ar, eq. 4.29). For a moving start, ar may have to fall below a0 or below 0:
+// besides the thesis' branch (ar >= a0, ar >= 0) those are tried too. Appends the profile to
+// `out` (in the axis' frame). False when no root gives a valid profile; the caller then lowers
+// vr instead.
+bool thesis_time_scaling(const TimeFixedPlan& plan, double duration, Pieces& out,
+                         double& vr_out) noexcept {
+  if (!plan.scalable || !(duration > plan.t_low)) return false;
+  AlStages st;
+  if (!scale_stages(plan, duration, st)) return false;
+  const Frame& f = plan.frame;
+  const double a0 = f.a0, A = f.A;
+  const double low = std::min(a0, 0.0), high = std::max(a0, 0.0);
+  const ScalingBranch branches[3] = {
+      {1.0, 1.0, high, A},                                        // the thesis' profile
+      {a0 > 0.0 ? -1.0 : 1.0, a0 > 0.0 ? 1.0 : -1.0, low, high},  // ar between 0 and a0
+      {-1.0, -1.0, -A, low},                                      // ar < a0, ar < 0
+  };
+  // The end position is continuous in ar across the branches: the branch over which it crosses
+  // the target holds a root and is tried first (one quadratic solve in the common case).
+  const ScaledEndPosition end_position(f, st);
+  Quadratic p[3];
+  bool crossing[3];
+  for (int k = 0; k < 3; ++k) {
+    p[k] = end_position.of(branches[k]);
+    const double at_lo = p[k].at(branches[k].lo), at_hi = p[k].at(branches[k].hi);
+    crossing[k] = (at_lo <= 0.0 && at_hi >= 0.0) || (at_lo >= 0.0 && at_hi <= 0.0);
+  }
+  for (const bool first_pass : {true, false}) {
+    for (int k = 0; k < 3; ++k) {
+      if (crossing[k] == first_pass &&
+          solve_scaled_branch(f, st, branches[k], p[k], plan.s, out, vr_out)) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 // Shortest feasible stretched duration >= at_least (after the recovery stage).
 double earliest_stretch(TimeFixedPlan& plan, double at_least) noexcept {
-  if (plan.upper && at_least >= plan.t_low && at_least <= plan.t_mid) return at_least;
+  if (plan.upper && at_least >= plan.t_low && at_least <= upper_region_end(plan)) return at_least;
   if (plan.upper && at_least < plan.t_low) return plan.t_low;
   plan_lower_region(plan);
   return std::max(at_least, plan.t_b);
 }
 
+// The fallback's velocity when both stages saturate (first stage at +-A, braking at D), for a
+// first stage that rises (sigma = 1, v >= the natural velocity) or brakes (sigma = -1): then
+// duration * v is a quadratic in v. In the first stage's own frame (u = sigma v), its time is
+// tau0 + (u - u0)/A and its displacement u^2/(2A) + u A/(2J) + gamma; the braking takes
+// v/D + D/J and covers v^2/(2D) + v D/(2J). Returns the smallest root consistent with sigma,
+// or 0 when there is none (a first guess only: the saturations are not checked).
+double saturated_stretch_velocity(const Frame& f, double sigma, double duration) noexcept {
+  const double u0 = sigma * f.v0, b0 = sigma * f.a0;
+  const double tau0 = (f.A - b0) / f.J + b0 * b0 / (2.0 * f.J * f.A);
+  Frame flipped = f;
+  flipped.v0 = u0;
+  flipped.a0 = b0;
+  const double gamma = saturated_first_stage_offset(flipped);
+  const double k2 = sigma / (2.0 * f.A) + 1.0 / (2.0 * f.D);
+  const double k1 = tau0 - u0 / f.A + (f.D - f.A) / (2.0 * f.J) - duration;
+  const double k0 = f.distance - sigma * gamma;
+  const double vn = natural_velocity(f.v0, f.a0, f.J);
+  const auto consistent = [&](double v) { return v > 0.0 && (sigma > 0.0) == (v >= vn); };
+  if (std::fabs(k2) * f.V <= 1e-12 * std::fabs(k1)) {  // A == D for a braking first stage
+    const double v = -k0 / k1;
+    return consistent(v) ? v : 0.0;
+  }
+  const double disc = k1 * k1 - 4.0 * k2 * k0;
+  if (disc < 0.0) return 0.0;
+  const double q = -0.5 * (k1 + std::copysign(std::sqrt(disc), k1));
+  const double r1 = q / k2, r2 = q != 0.0 ? k0 / q : 0.0;
+  const double lo = std::min(r1, r2), hi = std::max(r1, r2);
+  return consistent(lo) ? lo : consistent(hi) ? hi : 0.0;
+}
+
+// The fallback's common case in few steps: Newton-Raphson on h(v) = v (duration - t_first(v) -
+// t_brake(v)) - (distance - d_first(v) - d_brake(v)), which is exactly the quadratic above when
+// both stages saturate (and close to it otherwise), started from that quadratic's root. No
+// bracket: false when it does not converge to a valid velocity (cruise not negative, within
+// v_max); the caller then uses the bracketed solve.
+bool solve_stretch_direct(const TimeFixedPlan& plan, double duration, double& v_out) noexcept {
+  const Frame& f = plan.frame;
+  double v = saturated_stretch_velocity(f, -1.0, duration);
+  if (!(v > 0.0)) v = saturated_stretch_velocity(f, 1.0, duration);
+  if (!(v > 0.0)) return false;
+  bool converged = false;
+  for (int iteration = 0; iteration < 8 && !converged; ++iteration) {
+    const detail::StageMetrics first = detail::first_stage_metrics(f.v0, f.a0, v, f.J, f.A);
+    const detail::StageMetrics brake = detail::braking_metrics(v, f.J, f.D);
+    const double spare = duration - first.time - brake.time;
+    const double h = v * spare - (f.distance - first.displacement - brake.displacement);
+    const double rate = spare - v * (first.time_rate + brake.time_rate) + first.displacement_rate +
+                        brake.displacement_rate;
+    const double step = h / rate;
+    if (!std::isfinite(step)) return false;
+    v -= step;
+    if (!(v > 0.0 && v <= f.V)) return false;
+    converged = std::fabs(step) <= 1e-14 * v;
+  }
+  if (!converged) return false;
+  const double error = stretched_duration(f, v, nullptr) - duration;
+  if (!(std::fabs(error) <= 1e-12 * duration) ||
+      cruise_room(f, v) < -f.tolerance - 1e-12 * std::fabs(f.distance)) {
+    return false;
+  }
+  v_out = v;
+  return true;
+}
+
 // Cruise velocity whose stretched duration is `duration` (a feasible one).
 bool solve_stretch(TimeFixedPlan& plan, double duration, double& v_out) noexcept {
   const Frame& f = plan.frame;
-  const bool in_upper = plan.upper && duration <= plan.t_mid;
+  const bool in_upper = plan.upper && duration <= upper_region_end(plan);
   // Common case: both stages saturated: duration * v is a quadratic in v.
   if (in_upper) {
     const double gamma = saturated_first_stage_offset(f);
@@ -574,8 +765,8 @@ Status generate_time_optimal(const State& start, double target, const Limits& li
   if (Status s = validate(start, target, limits); !s.ok()) return s;
   Pieces pieces;
   ProfileInfo info;
-  Motion m;
-  if (!solve_time_optimal(start, target, limits, pieces, info, m)) {
+  OptimumDetails details;
+  if (!solve_time_optimal(start, target, limits, pieces, info, details)) {
     return {Result::NoSolution, "target", target};
   }
   if (Status s = duration_status(pieces.total_time()); !s.ok()) return s;
@@ -599,77 +790,100 @@ Status generate_full_stop(const State& start, const Limits& limits, Trajectory& 
 
 namespace {
 
-// Everything a time-fixed or synchronized calculation needs of one axis, computed once.
+// Everything a time-fixed or synchronized calculation needs of one axis, computed once; the
+// stretch (time-fixed) plan only when a longer duration is asked for.
 struct AxisPlan {
-  Pieces optimal;        // time-optimal pieces, recovery included
+  Pieces optimal;  // time-optimal pieces, recovery included
   ProfileInfo info;
-  Motion after_recovery;
+  OptimumDetails details;
   double t_optimal = 0.0;
-  bool stretchable = false;  // a family-1 stretch exists
+  bool stretch_ready = false;  // plan_time_fixed done
+  bool stretchable = false;    // a family-1 stretch exists
   TimeFixedPlan stretch;
 };
 
 Status plan_axis(const State& start, double target, const Limits& limits, AxisPlan& plan) noexcept {
   if (Status s = validate(start, target, limits); !s.ok()) return s;
-  if (!solve_time_optimal(start, target, limits, plan.optimal, plan.info, plan.after_recovery)) {
+  if (!solve_time_optimal(start, target, limits, plan.optimal, plan.info, plan.details)) {
     return {Result::NoSolution, "target", target};
   }
   plan.t_optimal = plan.optimal.total_time();
-  plan.stretchable =
-      plan.info.type != ProfileType::AtRest &&
-      plan_time_fixed(plan.after_recovery, target, limits, plan.info,
-                      plan.t_optimal - plan.info.recovery_s, plan.stretch);
   return duration_status(plan.t_optimal);
 }
 
-// Earliest feasible duration >= at_least for a planned axis.
-double earliest(AxisPlan& plan, double at_least) noexcept {
-  if (at_least <= plan.t_optimal) return plan.t_optimal;
-  if (plan.info.type == ProfileType::AtRest) return at_least;  // at rest on the target: hold
-  if (!plan.stretchable) return plan.t_optimal;
-  const double recovery = plan.info.recovery_s;
-  return recovery + earliest_stretch(plan.stretch, at_least - recovery);
+// The axis' stretch plan (Sec. 4.4), or null when the axis cannot be stretched.
+TimeFixedPlan* stretch_plan(AxisPlan& plan, double target, const Limits& limits) noexcept {
+  if (!plan.stretch_ready) {
+    plan.stretch_ready = true;
+    plan.stretchable = plan.info.type != ProfileType::AtRest &&
+                       plan_time_fixed(plan.details.after_recovery, target, limits, plan.info,
+                                       plan.t_optimal - plan.info.recovery_s,
+                                       plan.details.stop_displacement, plan.stretch);
+    plan.stretch.optimum_stages = plan.details.stages;
+  }
+  return plan.stretchable ? &plan.stretch : nullptr;
 }
 
-Status emit_time_fixed(AxisPlan& plan, const State& start, double target,
-                       const Limits& limits, double duration, Trajectory& out) noexcept {
+// Pieces and description of a planned axis that lasts exactly `duration` seconds: the optimum
+// itself, the thesis' stage scaling, or the fallback that lowers vr.
+Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double duration,
+                    Pieces& pieces, ProfileInfo& info) noexcept {
   const double tol = 1e-12 * std::max(1.0, plan.t_optimal);
   if (!std::isfinite(duration) || duration < plan.t_optimal - tol || duration > kMaxDuration) {
     return {Result::InvalidDuration, "duration", duration};
   }
   if (duration <= plan.t_optimal + tol) {
-    emit(start, target, plan.optimal, plan.info, out);
+    pieces = plan.optimal;
+    info = plan.info;
     return {};
   }
   const double recovery = plan.info.recovery_s;
-  Pieces stretched;
-  (void)recover(start, limits, stretched);
-  ProfileInfo info;
+  // The recovery stage is the same as the optimum's.
+  pieces.count = 0;
+  for (int i = 0; i < plan.details.recovery_count; ++i) {
+    pieces.add(plan.optimal.duration[i], plan.optimal.jerk[i]);
+  }
+  info = {};
   if (plan.info.type == ProfileType::AtRest) {
-    stretched.add(duration - recovery, 0.0);
+    pieces.add(duration - recovery, 0.0);
     info.type = ProfileType::AtRest;
   } else {
+    TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
+    if (!stretch) return {Result::InvalidDuration, "duration", duration};
     double v = 0.0;
-    Pieces body;
-    if (!plan.stretchable) return {Result::InvalidDuration, "duration", duration};
-    info.stage_scaling = thesis_time_scaling(plan.stretch, duration - recovery, body, v);
+    info.stage_scaling = thesis_time_scaling(*stretch, duration - recovery, pieces, v);
     if (!info.stage_scaling) {
-      // Fallback: keep j_max in every stage and lower the cruise velocity instead.
-      if (earliest_stretch(plan.stretch, duration - recovery) > duration - recovery + tol ||
-          !solve_stretch(plan.stretch, duration - recovery, v)) {
+      // Fallback: keep j_max in every stage and lower the cruise velocity instead (the direct
+      // Newton solve first; the bracketed one, which also knows the infeasible durations, when
+      // that one does not converge).
+      if (!solve_stretch_direct(*stretch, duration - recovery, v) &&
+          (earliest_stretch(*stretch, duration - recovery) > duration - recovery + tol ||
+           !solve_stretch(*stretch, duration - recovery, v))) {
         return {Result::InvalidDuration, "duration", duration};
       }
-      (void)stretched_duration(plan.stretch.frame, v, &body);
+      Pieces body;
+      (void)stretched_duration(stretch->frame, v, &body);
+      pieces.append(body, stretch->s);
     }
-    for (int i = 0; i < body.count; ++i) body.jerk[i] *= plan.stretch.s;
-    stretched.append(body);
     info.type = ProfileType::TimeFixed;
-    info.direction = plan.stretch.s;
-    info.cruise_velocity = plan.stretch.s * v;
+    info.direction = stretch->s;
+    info.cruise_velocity = stretch->s * v;
   }
   info.recovery_s = recovery;
-  emit(start, target, stretched, info, out);
   return {};
+}
+
+// Earliest duration >= at_least at which stretch_axis succeeds: at_least itself when it does,
+// else the earliest one of the fallback's regions (where the fallback is known to succeed).
+double earliest(AxisPlan& plan, double target, const Limits& limits, double at_least) noexcept {
+  if (at_least <= plan.t_optimal) return plan.t_optimal;
+  Pieces pieces;
+  ProfileInfo info;
+  if (stretch_axis(plan, target, limits, at_least, pieces, info).ok()) return at_least;
+  TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
+  if (!stretch) return plan.t_optimal;
+  const double recovery = plan.info.recovery_s;
+  return recovery + earliest_stretch(*stretch, at_least - recovery);
 }
 
 }  // namespace
@@ -678,14 +892,18 @@ double earliest_feasible_duration(const State& start, double target, const Limit
                                   double at_least) noexcept {
   AxisPlan plan;
   if (!plan_axis(start, target, limits, plan).ok() || !std::isfinite(at_least)) return -1.0;
-  return earliest(plan, at_least);
+  return earliest(plan, target, limits, at_least);
 }
 
 Status generate_time_fixed(const State& start, double target, const Limits& limits,
                            double duration, Trajectory& out) noexcept {
   AxisPlan plan;
   if (Status s = plan_axis(start, target, limits, plan); !s.ok()) return s;
-  return emit_time_fixed(plan, start, target, limits, duration, out);
+  Pieces pieces;
+  ProfileInfo info;
+  if (Status s = stretch_axis(plan, target, limits, duration, pieces, info); !s.ok()) return s;
+  emit(start, target, pieces, info, out);
+  return {};
 }
 
 Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,
@@ -706,22 +924,31 @@ Status generate_synchronized(std::span<const State> starts, std::span<const doub
     }
     common = std::max(common, plans[i].t_optimal);
   }
-  // The slowest axis sets the duration (eq. 4.23), unless another axis cannot stretch to it.
-  for (std::size_t pass = 0; pass <= n; ++pass) {
+  // The slowest axis sets the duration (eq. 4.23). Every axis is solved at it; when one cannot
+  // be stretched to it (a moving start whose target is too close), the duration moves on to that
+  // axis' earliest feasible one and the axes are solved again (each pass moves it forward).
+  std::array<Pieces, kMaxAxes> pieces;
+  std::array<ProfileInfo, kMaxAxes> infos;
+  for (std::size_t pass = 0;; ++pass) {
+    std::size_t i = 0;
     double next = common;
-    for (std::size_t i = 0; i < n; ++i) next = std::max(next, earliest(plans[i], common));
-    if (next <= common) break;
+    for (; i < n; ++i) {
+      Status s = stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
+      if (s.ok()) continue;
+      if (s.result == Result::InvalidDuration && pass < n) {
+        next = earliest(plans[i], targets[i], limits[i], common);
+      }
+      if (!(next > common)) {
+        s.axis = static_cast<int>(i);
+        return s;
+      }
+      break;
+    }
+    if (i == n) break;
     common = next;
   }
-  std::array<Trajectory, kMaxAxes> result;
-  for (std::size_t i = 0; i < n; ++i) {
-    Status s = emit_time_fixed(plans[i], starts[i], targets[i], limits[i], common, result[i]);
-    if (!s.ok()) {
-      s.axis = static_cast<int>(i);
-      return s;
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i) out[i] = result[i];
+  // Every axis solved: only now is the output written (it is left untouched on error).
+  for (std::size_t i = 0; i < n; ++i) emit(starts[i], targets[i], pieces[i], infos[i], out[i]);
   duration = common;
   return {};
 }

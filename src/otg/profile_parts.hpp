@@ -21,8 +21,15 @@ struct Pieces {
       ++count;
     }
   }
-  void append(const Pieces& other) noexcept {
-    for (int i = 0; i < other.count; ++i) add(other.duration[i], other.jerk[i]);
+  // Appends the pieces of `other` with their jerks multiplied by `jerk_sign` (+-1: a profile
+  // built in the frame of its direction s brought back to the axis' frame).
+  void append(const Pieces& other, double jerk_sign = 1.0) noexcept {
+    // other's durations are positive already (add() keeps no other): a plain copy.
+    for (int i = 0; i < other.count && count < static_cast<int>(duration.size()); ++i) {
+      duration[count] = other.duration[i];
+      jerk[count] = jerk_sign * other.jerk[i];
+      ++count;
+    }
   }
   [[nodiscard]] double total_time() const noexcept {
     double t = 0.0;
@@ -30,6 +37,10 @@ struct Pieces {
     return t;
   }
 };
+
+// 1/6 of the cubic term of a constant-jerk piece, as a product (a division costs several times
+// the latency of a multiplication; the results differ by at most an ulp).
+inline constexpr double kSixth = 1.0 / 6.0;
 
 struct Motion {
   double p = 0.0, v = 0.0, a = 0.0;
@@ -39,7 +50,7 @@ struct Motion {
 [[nodiscard]] inline Motion run(const Pieces& pieces, Motion m) noexcept {
   for (int i = 0; i < pieces.count; ++i) {
     const double t = pieces.duration[i], j = pieces.jerk[i];
-    m.p += t * (m.v + t * (m.a / 2.0 + t * j / 6.0));
+    m.p += t * (m.v + t * (m.a / 2.0 + t * j * kSixth));
     m.v += t * (m.a + t * j / 2.0);
     m.a += t * j;
   }
@@ -52,16 +63,29 @@ struct Motion {
   return v + a * std::fabs(a) / (2.0 * jerk);
 }
 
-// Duration and displacement of a stage, without building its pieces (the root solves evaluate
-// these many times).
+// Duration and displacement of a stage, and its three pieces (ramp, hold, ramp back), so that
+// a caller that keeps the stage need not compute it twice (in the root solves, where only the
+// first fields are used, the compiler drops the others).
 struct StageMetrics {
   double time = 0.0;
   double displacement = 0.0;
   double time_rate = 0.0;          // d time / d vt
   double displacement_rate = 0.0;  // d displacement / d vt
+  double ramp_in = 0.0, hold = 0.0, ramp_out = 0.0;  // piece durations [s]
+  double jerk_in = 0.0;    // jerk of the first ramp; the last one has the opposite jerk
+  double peak = 0.0;       // signed peak acceleration
+  bool saturated = false;  // the peak is at the limit
+
+  void append_to(Pieces& out) const noexcept {
+    out.add(ramp_in, jerk_in);
+    out.add(hold, 0.0);
+    out.add(ramp_out, -jerk_in);
+  }
 };
 
-// Metrics of first_stage() below (same cases, in closed form).
+// First stage: the fastest change from (v0, a0) to (vt, 0) with |a| <= limit (|a0| <= limit):
+// jerk +-J up to a peak acceleration, a hold at the limit if it saturates, jerk -+J back to 0.
+// This is the acceleration stage of the AL profile (Ta, ar) after filtering with Tja and Tjv.
 [[nodiscard]] inline StageMetrics first_stage_metrics(double v0, double a0, double vt,
                                                       double jerk, double limit) noexcept {
   const double sigma = vt >= natural_velocity(v0, a0, jerk) ? 1.0 : -1.0;
@@ -69,77 +93,69 @@ struct StageMetrics {
   const double dv = sigma * (vt - v0);
   double peak = std::sqrt(std::max(jerk * dv + 0.5 * b0 * b0, 0.0));
   double hold = 0.0;
-  if (peak >= limit) {
+  const bool saturated = peak >= limit;
+  if (saturated) {
     peak = limit;
     hold = std::max((dv - (2.0 * limit * limit - b0 * b0) / (2.0 * jerk)) / limit, 0.0);
   }
   const double t1 = std::max((peak - b0) / jerk, 0.0), t3 = peak / jerk;
-  const double d1 = t1 * (u0 + t1 * (b0 / 2.0 + t1 * jerk / 6.0));
+  const double d1 = t1 * (u0 + t1 * (b0 / 2.0 + t1 * jerk * kSixth));
   const double u1 = u0 + t1 * (b0 + t1 * jerk / 2.0);
   const double d2 = hold * (u1 + hold * peak / 2.0);
   const double u2 = u1 + peak * hold;
-  const double d3 = t3 * (u2 + t3 * (peak / 2.0 - t3 * jerk / 6.0));
-  // Derivatives w.r.t. vt (saturated or not): d time = 1/peak, d displacement =
-  // (sigma vt + peak^2 / (2 J)) / peak (differentiate the three pieces; infinite at peak 0).
+  const double d3 = t3 * (u2 + t3 * (peak / 2.0 - t3 * jerk * kSixth));
+  // Derivatives w.r.t. vt (saturated or not): d time = sigma/peak (a braking first stage gets
+  // shorter as vt rises), d displacement = (sigma vt + peak^2 / (2 J)) / peak (differentiate the
+  // three pieces; infinite at peak 0).
   const double inv_peak = peak > 0.0 ? 1.0 / peak : 1e300;
-  return {t1 + hold + t3, sigma * (d1 + d2 + d3), inv_peak,
-          (sigma * vt + peak * peak / (2.0 * jerk)) * inv_peak};
+  return {.time = t1 + hold + t3,
+          .displacement = sigma * (d1 + d2 + d3),
+          .time_rate = sigma * inv_peak,
+          .displacement_rate = (sigma * vt + peak * peak / (2.0 * jerk)) * inv_peak,
+          .ramp_in = t1,
+          .hold = hold,
+          .ramp_out = t3,
+          .jerk_in = sigma * jerk,
+          .peak = sigma * peak,
+          .saturated = saturated};
 }
 
-// Metrics of braking_stage() below: the velocity profile is point-symmetric, so the
-// displacement is vp T / 2.
+// Final braking from (vp, 0) to rest with |a| <= d_max: the deceleration stage (Td, dr) after
+// filtering with Tjd. The velocity profile is point-symmetric, so the displacement is vp T / 2.
 [[nodiscard]] inline StageMetrics braking_metrics(double vp, double jerk, double d_max) noexcept {
   const double speed = std::fabs(vp);
   const double sign = vp >= 0.0 ? 1.0 : -1.0;
   if (speed * jerk >= d_max * d_max) {
-    const double time = speed / d_max + d_max / jerk;
-    return {time, 0.5 * vp * time, sign / d_max, speed / d_max + d_max / (2.0 * jerk)};
+    const double ramp = d_max / jerk;
+    const double time = speed / d_max + ramp;
+    return {.time = time,
+            .displacement = 0.5 * vp * time,
+            .time_rate = sign / d_max,
+            .displacement_rate = speed / d_max + d_max / (2.0 * jerk),
+            .ramp_in = ramp,
+            .hold = speed / d_max - ramp,
+            .ramp_out = ramp,
+            .jerk_in = -sign * jerk,
+            .peak = -sign * d_max,
+            .saturated = true};
   }
   const double root = std::sqrt(speed / jerk);
-  return {2.0 * root, vp * root, speed > 0.0 ? sign / (jerk * root) : 1e300, 1.5 * root};
+  return {.time = 2.0 * root,
+          .displacement = vp * root,
+          .time_rate = speed > 0.0 ? sign / (jerk * root) : 1e300,
+          .displacement_rate = 1.5 * root,
+          .ramp_in = root,
+          .hold = 0.0,
+          .ramp_out = root,
+          .jerk_in = -sign * jerk,
+          .peak = -sign * jerk * root,
+          .saturated = false};
 }
 
-// First stage: the fastest change from (v0, a0) to (vt, 0) with |a| <= limit (|a0| <= limit):
-// jerk +-J up to a peak acceleration, a hold at the limit if it saturates, jerk -+J back to 0.
-// This is the acceleration stage of the AL profile (Ta, ar) after filtering with Tja and Tjv.
-// Returns whether the peak saturates at the limit; `peak_out` receives the signed peak.
-inline bool first_stage(double v0, double a0, double vt, double jerk, double limit, Pieces& out,
-                        double* peak_out = nullptr) noexcept {
-  const double sigma = vt >= natural_velocity(v0, a0, jerk) ? 1.0 : -1.0;
-  const double a0m = sigma * a0;
-  const double dv = sigma * (vt - v0);
-  double peak = std::sqrt(std::max(jerk * dv + 0.5 * a0m * a0m, 0.0));
-  double hold = 0.0;
-  const bool saturated = peak >= limit;
-  if (saturated) {
-    peak = limit;
-    hold = (dv - (2.0 * limit * limit - a0m * a0m) / (2.0 * jerk)) / limit;
-  }
-  if (peak_out) *peak_out = sigma * peak;
-  out.add((peak - a0m) / jerk, sigma * jerk);
-  out.add(hold, 0.0);
-  out.add(peak / jerk, -sigma * jerk);
-  return saturated;
-}
-
-// Final braking from (vp, 0) to rest with |a| <= d_max: the deceleration stage (Td, dr) after
-// filtering with Tjd. Returns whether the deceleration saturates at d_max; `peak_out`
-// receives the signed peak deceleration.
-inline bool braking_stage(double vp, double jerk, double d_max, Pieces& out,
-                          double* peak_out = nullptr) noexcept {
-  const double sigma = vp >= 0.0 ? 1.0 : -1.0;
-  const double speed = std::fabs(vp);
-  if (peak_out) *peak_out = -sigma * std::min(d_max, std::sqrt(jerk * speed));
-  if (speed * jerk >= d_max * d_max) {
-    out.add(d_max / jerk, -sigma * jerk);
-    out.add(speed / d_max - d_max / jerk, 0.0);
-    out.add(d_max / jerk, sigma * jerk);
-    return true;
-  }
-  const double peak = std::sqrt(jerk * speed);
-  out.add(peak / jerk, -sigma * jerk);
-  out.add(peak / jerk, sigma * jerk);
-  return false;
+// The first stage as pieces (see first_stage_metrics).
+inline void first_stage(double v0, double a0, double vt, double jerk, double limit,
+                        Pieces& out) noexcept {
+  first_stage_metrics(v0, a0, vt, jerk, limit).append_to(out);
 }
 
 // Root of a continuous, differentiable f on [lo, hi] given f(lo), f(hi) of opposite signs:

@@ -32,17 +32,52 @@ void Trajectory::reset(const State& start) noexcept {
   info_ = {};
 }
 
+namespace {
+
+// State after a piece of `duration` seconds at jerk `jerk` from `from`. A ramp that brings the
+// acceleration back to zero does so up to rounding; a residue of 1e-16 m/s^2 held through an
+// hour-long cruise would shift the end by nanometres: it is snapped to zero.
+State advance(const State& from, double duration, double jerk) noexcept {
+  const Sample next = integrate(from.p, from.v, from.a, jerk, duration);
+  const double rounding = 8.0 * 2.2e-16 * (std::fabs(from.a) + std::fabs(jerk * duration));
+  return {next.p, next.v, std::fabs(next.a) <= rounding ? 0.0 : next.a};
+}
+
+}  // namespace
+
 bool Trajectory::append(double duration, double jerk) noexcept {
   if (!(duration > 0.0)) return true;
   if (count_ == kMaxSegments) return false;
   segments_[count_++] = {duration_, duration, cursor_.p, cursor_.v, cursor_.a, jerk};
-  const Sample next = integrate(cursor_.p, cursor_.v, cursor_.a, jerk, duration);
-  // A ramp that brings the acceleration back to zero does so up to rounding; a residue of
-  // 1e-16 m/s^2 held through an hour-long cruise would shift the end by nanometres: snap it.
-  const double rounding = 8.0 * 2.2e-16 * (std::fabs(cursor_.a) + std::fabs(jerk * duration));
-  cursor_ = {next.p, next.v, std::fabs(next.a) <= rounding ? 0.0 : next.a};
+  cursor_ = advance(cursor_, duration, jerk);
   duration_ += duration;
   return true;
+}
+
+bool Trajectory::assign(const State& start, std::span<const double> durations,
+                        std::span<const double> jerks, double target,
+                        const ProfileInfo& info) noexcept {
+  State cursor = start;
+  double t = 0.0;
+  std::size_t count = 0;
+  bool fits = true;
+  for (std::size_t i = 0; i < durations.size(); ++i) {
+    const double duration = durations[i], jerk = jerks[i];
+    if (!(duration > 0.0)) continue;
+    if (count == kMaxSegments) {
+      fits = false;
+      break;
+    }
+    segments_[count++] = {t, duration, cursor.p, cursor.v, cursor.a, jerk};
+    cursor = advance(cursor, duration, jerk);
+    t += duration;
+  }
+  count_ = count;
+  duration_ = t;
+  start_ = start;
+  cursor_ = cursor;
+  finish(target, info);
+  return fits;
 }
 
 void Trajectory::finish(double target, const ProfileInfo& info) noexcept {

@@ -18,6 +18,13 @@ Status check_value(const char* field, double value, bool is_limit) noexcept {
 }  // namespace
 
 Status validate(const Limits& limits) noexcept {
+  // Fast path (every call of the generators): all limits in [kMinLimit, kMaxMagnitude], which
+  // also rules out NaN and infinities (their comparisons are false).
+  const auto in_range = [](double x) { return x >= kMinLimit && x <= kMaxMagnitude; };
+  if (in_range(limits.v_max) && in_range(limits.a_max) && in_range(limits.d_max) &&
+      in_range(limits.j_max)) {
+    return {};
+  }
   for (const auto& [field, value] : {std::pair{"v_max", limits.v_max}, std::pair{"a_max", limits.a_max},
                                      std::pair{"d_max", limits.d_max}, std::pair{"j_max", limits.j_max}}) {
     if (Status s = check_value(field, value, true); !s.ok()) return s;
@@ -26,6 +33,10 @@ Status validate(const Limits& limits) noexcept {
 }
 
 Status validate(const State& start, double target, const Limits& limits) noexcept {
+  const auto in_range = [](double x) { return std::fabs(x) <= kMaxMagnitude; };  // false on NaN
+  if (in_range(start.p) && in_range(start.v) && in_range(start.a) && in_range(target)) {
+    return validate(limits);
+  }
   for (const auto& [field, value] : {std::pair{"start.p", start.p}, std::pair{"start.v", start.v},
                                      std::pair{"start.a", start.a}, std::pair{"target", target}}) {
     if (Status s = check_value(field, value, false); !s.ok()) return s;

@@ -51,6 +51,48 @@ TEST(TimeFixed, StretchedDurationsAreMetExactly) {
               cases, infeasible, scaled_by_stages);
 }
 
+// Moving starts stretched to a longer duration, as the synchronization does for every axis but
+// the slowest: the stage scaling (with its branches ar < a0 and ar < 0) gives most profiles, and
+// whenever generate_time_fixed succeeds, earliest_feasible_duration agrees that it does.
+TEST(TimeFixed, StageScalingCoversMovingStarts) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> stretch(1.0, 3.0);
+  const int cases = scaled(20000);
+  int solved = 0, scaled_by_stages = 0;
+  for (int i = 0; i < cases; ++i) {
+    Case c = random_case(rng, true);
+    if (c.start.v == 0.0 && c.start.a == 0.0) continue;
+    Trajectory optimal;
+    ASSERT_TRUE(generate_time_optimal(c.start, c.target, c.limits, optimal).ok());
+    const double wanted = optimal.duration() * stretch(rng);
+    Trajectory t;
+    if (!generate_time_fixed(c.start, c.target, c.limits, wanted, t).ok()) continue;
+    SCOPED_TRACE(::testing::Message()
+                 << "case " << i << " start (" << c.start.p << ", " << c.start.v << ", "
+                 << c.start.a << ") target " << c.target << " duration " << wanted);
+    ++solved;
+    scaled_by_stages += t.info().stage_scaling ? 1 : 0;
+    EXPECT_NEAR(t.duration(), wanted, 1e-9 * wanted);
+    expect_valid(t, c.start, c.target, c.limits);
+    EXPECT_EQ(earliest_feasible_duration(c.start, c.target, c.limits, wanted), wanted);
+    if (HasFailure()) break;
+  }
+  std::printf("%d moving starts stretched, %d by the stage scaling\n", solved, scaled_by_stages);
+  EXPECT_GE(scaled_by_stages, 0.85 * solved);
+}
+
+// A tiny move from a fast start stretched over half an hour: the pieces are held so long that
+// an acceleration residue of a few ulps would miss the target (the stage scaling checks it).
+TEST(TimeFixed, LongStretchOfATinyMoveEndsOnTarget) {
+  const State start{0.72635063060970451, 1.4756410636792059, -8.6019183098668091};
+  const double target = 0.71190323304276804;
+  const Limits l{3.2279645051636798, 20.65066922404359, 20.65066922404359, 53.078132073626954};
+  Trajectory t;
+  ASSERT_TRUE(generate_time_fixed(start, target, l, 1671.7721463120213, t).ok());
+  EXPECT_NEAR(t.duration(), 1671.7721463120213, 1e-9 * 1671.8);
+  expect_valid(t, start, target, l);
+}
+
 TEST(TimeFixed, RestToRestEveryLongerDurationIsFeasible) {
   const Limits l{1.0, 2.0, 2.0, 10.0};
   Trajectory optimal;

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 
 #include "mla/otg/types.hpp"
 
@@ -86,6 +87,11 @@ class Trajectory {
   // Declares the end: the final state is set to (target, 0, 0) exactly (the integration error
   // of the segments, ~1e-15 relative, is not carried into the held final state).
   void finish(double target, const ProfileInfo& info) noexcept;
+  // The whole construction in one pass, as reset(start), append(durations[i], jerks[i]) for
+  // every i, then finish(target, info) (the generators' hot path: the running state stays in
+  // registers). The spans have the same size. Returns false when the storage is full.
+  bool assign(const State& start, std::span<const double> durations, std::span<const double> jerks,
+              double target, const ProfileInfo& info) noexcept;
 
  private:
   std::array<Segment, kMaxSegments> segments_;  // the first count_ are meaningful
@@ -109,9 +115,11 @@ class Sampler {
   std::size_t index_ = 0;
 };
 
-// Constant-jerk integration of a state over dt.
+// Constant-jerk integration of a state over dt (the 1/6 as a product: a division would set the
+// latency of every sample).
 [[nodiscard]] inline Sample integrate(double p, double v, double a, double j, double dt) noexcept {
-  return {p + dt * (v + dt * (a / 2.0 + dt * j / 6.0)), v + dt * (a + dt * j / 2.0), a + dt * j,
+  constexpr double kSixth = 1.0 / 6.0;
+  return {p + dt * (v + dt * (a / 2.0 + dt * j * kSixth)), v + dt * (a + dt * j / 2.0), a + dt * j,
           j};
 }
 

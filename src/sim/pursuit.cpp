@@ -154,7 +154,7 @@ PursuitScenario builtin_pursuit_scenario(const std::string& name, std::uint64_t 
   // H = 8 instead of the thesis' 4 (whose T_p the thesis does not give): the look-ahead H T_p
   // must be of the order of the time the joint needs to reverse its acceleration
   // (2 a_max / j_max = 4 s for the OLAF inboard joint); H = 4 (1.7 s) falls into a limit cycle
-  // as soon as the target leaves the limits (docs/results.md: 455 mm against 77 mm, Hs 0.5 m).
+  // as soon as the target leaves the limits (docs/results.md: 591 mm against 67 mm, Hs 0.5 m).
   s.horizon = olaf ? 8 : 10;
   s.planning_steps = olaf ? 14 : 27;
   s.distance_m = olaf ? 0.25 : 1.0;

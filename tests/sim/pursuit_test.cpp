@@ -277,6 +277,14 @@ TEST(Pursuit, ScenarioFilesOverrideTheBuiltInOnes) {
   expect_error("arm: kuka\n", "arm = 'kuka'");
   expect_error("duration_s: [1, 2\n", "not valid YAML");
   EXPECT_THROW((void)load_pursuit_scenario("no/such/file.yaml", 1), std::invalid_argument);
+  // The shipped sea files serve both jobs: the reference one is the built-in scenario.
+  const std::string dir = std::string(MLA_SOURCE_DIR) + "/scenarios/";
+  const PursuitScenario shipped = load_pursuit_scenario(dir + "olaf-reference-sea.yaml", 1);
+  EXPECT_EQ(shipped.motion->at(33.0).X_0m.translation(),
+            builtin_pursuit_scenario("olaf-reference-sea", 1).motion->at(33.0).X_0m.translation());
+  const PursuitScenario followable = load_pursuit_scenario(dir + "olaf-followable-sea.yaml", 1);
+  EXPECT_EQ(followable.name, "olaf-followable-sea");
+  EXPECT_NEAR(followable.scene->sea.hs_m, 0.15 / 4.0, 1e-12);
   EXPECT_EQ(load_pursuit_scenario("dcma-sine", 1).arm, "dcma");
 }
 

@@ -2,9 +2,9 @@
 //   mla pursuit --scenario NAME|FILE --planner reactive|feedforward|predictive
 //               --reference oracle|predicted [--seed N] --out DIR
 #include <cmath>
-#include <numbers>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "command_registry.hpp"
@@ -37,13 +37,15 @@ mla::cli::CommandRegistration reg{
       std::string names;
       for (const auto& n : mla::sim::builtin_pursuit_scenario_names()) names += " " + n;
       app.add_option("--scenario", a->scenario,
-                     "built-in scenario (" + names.substr(1) + ") or a pursuit scenario file")->capture_default_str();
+                     "built-in scenario (" + names.substr(1) + ") or a pursuit scenario file")
+          ->capture_default_str();
       app.add_option("--planner", a->planner, "reactive, feedforward or predictive")
           ->capture_default_str();
       app.add_option("--reference", a->reference,
                      "oracle (the perfect future) or predicted (needs the prediction module)")
           ->capture_default_str();
-      app.add_option("--seed", a->seed, "seed of the sea state (unless the file sets one)")->capture_default_str();
+      app.add_option("--seed", a->seed, "seed of the sea state (unless the file sets one)")
+          ->capture_default_str();
       app.add_option("--duration", a->duration_s, "simulated time [s] (0: the scenario's)");
       app.add_option("--horizon", a->horizon, "planning horizon H (0: the scenario's)")
           ->check(CLI::Range(0, 32));

@@ -100,7 +100,8 @@ TargetDemand target_demand(const std::array<std::vector<double>, 4>& q_target, d
       const std::vector<double>& q = q_target[j];
       const double v = (q[i + 1] - q[i - 1]) / (2.0 * h);
       const double a = (q[i + 1] - 2.0 * q[i] + q[i - 1]) / (h * h);
-      const double jerk = (q[i + 2] - 2.0 * q[i + 1] + 2.0 * q[i - 1] - q[i - 2]) / (2.0 * h * h * h);
+      const double jerk =
+          (q[i + 2] - 2.0 * q[i + 1] + 2.0 * q[i - 1] - q[i - 2]) / (2.0 * h * h * h);
       const double rv = std::fabs(v) / limits[j].v_max;
       const double ra = std::fabs(a) / limits[j].a_max;
       const double rj = std::fabs(jerk) / limits[j].j_max;
@@ -211,15 +212,14 @@ PursuitResult run_pursuit(const PursuitScenario& scenario, PlannerKind planner,
   // would add a transient that the warm-up does not always cover.
   std::array<double, 4> q_target{};
   Eigen::Vector3d p_target;
-  std::array<std::array<double, 4>, 3> q0{};  // targets at 0, T_e, 2 T_e
-  for (int i = 0; i < 3; ++i) {
+  std::array<std::array<double, 4>, 3> q0{};  // targets at 0, T_e, 2 T_e (p_target: at 0)
+  for (int i = 2; i >= 0; --i) {
     if (!targets.solve(motion.at(i * te), q0[i], p_target)) {
       throw std::runtime_error("pursuit scenario '" + scenario.name +
                                "': the initial target is not reachable by the arm");
     }
   }
   q_target = q0[0];
-  (void)targets.solve(motion.at(0.0), q_target, p_target);
   otg::OnlineGenerator generator(4, te);
   std::array<otg::State, 4> start{};
   for (int j = 0; j < 4; ++j) {

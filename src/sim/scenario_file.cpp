@@ -380,7 +380,9 @@ PursuitScenario parse_pursuit_scenario(std::string_view text, const std::string&
   top.get("name", s.name);
   if (top.has("arm")) {
     top.get("arm", s.arm);
-    if (s.arm != "dcma" && s.arm != "olaf") top.fail("arm", "= '" + s.arm + "': expected dcma or olaf");
+    if (s.arm != "dcma" && s.arm != "olaf") {
+      top.fail("arm", "= '" + s.arm + "': expected dcma or olaf");
+    }
   }
   top.number("duration_s", s.duration_s, 1.0, 1e6);
   top.number("warmup_s", s.warmup_s, 0.0, 1e6);

@@ -132,9 +132,8 @@ struct SyncProblems {
   }
 };
 
-// Mean over the 512 problems (random moving starts).
-void BM_Synchronized7Axis(benchmark::State& state) {
-  const SyncProblems problems(4, false);
+// Mean over the 512 problems of a set, one problem per benchmark iteration.
+void mean_over_sync_problems(const SyncProblems& problems, benchmark::State& state) {
   std::vector<Trajectory> out(7);
   std::size_t c = 0;
   for (auto _ : state) {
@@ -142,6 +141,11 @@ void BM_Synchronized7Axis(benchmark::State& state) {
     benchmark::DoNotOptimize(problems.solve(c++, out, duration));
     benchmark::DoNotOptimize(out.data());
   }
+}
+
+// Random moving starts.
+void BM_Synchronized7Axis(benchmark::State& state) {
+  mean_over_sync_problems(SyncProblems(4, false), state);
 }
 BENCHMARK(BM_Synchronized7Axis);
 
@@ -162,14 +166,7 @@ BENCHMARK(BM_Synchronized7AxisMedianOverProblems)->Unit(benchmark::kMillisecond)
 
 // Rest-to-rest 7-axis moves (the common robot case).
 void BM_Synchronized7AxisFromRest(benchmark::State& state) {
-  const SyncProblems problems(9, true);
-  std::vector<Trajectory> out(7);
-  std::size_t c = 0;
-  for (auto _ : state) {
-    double duration = 0.0;
-    benchmark::DoNotOptimize(problems.solve(c++, out, duration));
-    benchmark::DoNotOptimize(out.data());
-  }
+  mean_over_sync_problems(SyncProblems(9, true), state);
 }
 BENCHMARK(BM_Synchronized7AxisFromRest);
 

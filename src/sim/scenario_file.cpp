@@ -364,6 +364,7 @@ ConnectionScenario load_connection_scenario(const std::string& file_or_name,
 PursuitScenario parse_pursuit_scenario(std::string_view text, const std::string& source,
                                        std::uint64_t seed, const std::filesystem::path& data_dir) {
   const YAML::Node doc = load_yaml(text, source);
+  // `description` is accepted for the reader of the file (the pursuit outputs do not show it).
   const Section top(doc, "", source,
                     {"name", "description", "base", "arm", "seed", "duration_s", "warmup_s",
                      "controller_period_s", "pursuit_distance_m", "motion", "planning"});

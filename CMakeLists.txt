@@ -33,7 +33,7 @@ mla_package_dependency(Eigen3)
 # Modules in dependency order (DESIGN.md 3): each one that exists is added.
 # MLA_ENABLE_MODULES restricts the build to some modules (and their subcommands), e.g. while
 # working on one of them: -DMLA_ENABLE_MODULES="viz;sea".
-set(MLA_ALL_MODULES viz otg sea kin predict plan connect sim)
+set(MLA_ALL_MODULES viz otg sea kin dyn ident predict plan connect sim)
 set(MLA_ENABLE_MODULES "${MLA_ALL_MODULES}" CACHE STRING "Modules to build")
 # core (strict parsing, random numbers) is the foundation of every module: always built.
 set(MLA_MODULES core)

@@ -60,3 +60,24 @@ flanging_area:           # box in R_0, in front of the arm (the arm reaches towa
   y_m: [-15.0, -11.0]
   z_m: [-2.0, 4.0]
   heading_deg: [-15, 15]  # manifold heading range about the vertical
+# Inertial data (docs/dyn.md), all chosen: the thesis gives no masses. About 100 t of moving parts
+# with 10 m links; the counterweights balance the arm exactly, as the design intends (the centre
+# of mass of everything beyond the inboard joint stays on its axis for every alpha and beta, so
+# gravity loads neither cylinder); the Style 80 swings with the period of thesis Table 3.4
+# (3.70 s computed) about its gravity equilibrium, which the swivel does not move (the swivel and
+# coupler's centre of mass on the swivel axis, as the IK assumes, eq. A.3). Each body in its frame:
+# mass_kg, com_m [x, y, z], inertia_kgm2 [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass.
+links:             # one per DH row, in R_1 .. R_5
+  - {name: turntable, mass_kg: 10000, com_m: [0, 0, -0.8], inertia_kgm2: [8960, 8960, 11250, 0, 0, 0]}
+  - {name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}
+  - {name: outboard, mass_kg: 9000, com_m: [4.5, 0, 0], inertia_kgm2: [1620, 110000, 110000, 0, 0, 0]}
+  - {name: style80, mass_kg: 3000, com_m: [-0.5, 1.2, 0], inertia_kgm2: [8745, 1750, 8745, 0, 0, 0]}
+  - {name: swivel and coupler, mass_kg: 5000, com_m: [0, 0, 0.5], inertia_kgm2: [12000, 12000, 4800, 0, 0, 0]}
+counterweights:
+  inboard: {mass_kg: 36000, com_m: [-6.875, 0, 0], inertia_kgm2: [15000, 12000, 21000, 0, 0, 0]}    # in R_2
+  outboard: {mass_kg: 20000, com_m: [-5.6875, 0, 0], inertia_kgm2: [8000, 6000, 10000, 0, 0, 0]}   # on the crank
+parallelogram:
+  crank_length_m: 3.0
+  crank: {mass_kg: 1500, com_m: [-1.5, 0, 0], inertia_kgm2: [190, 1125, 1125, 0, 0, 0]}
+  rod: {mass_kg: 1500, com_m: [5.0, 0, 0], inertia_kgm2: [60, 12500, 12500, 0, 0, 0]}
+style80_damping_nms_rad: 3140   # 2 % of critical damping of the swing

@@ -61,3 +61,22 @@ flanging_area:           # box in R_0, in front of the arm (the arm reaches towa
   y_m: [-3.75, -2.75]
   z_m: [-0.5, 1.0]
   heading_deg: [-15, 15]  # manifold heading range about the vertical
+# Inertial data (docs/dyn.md), all chosen: the DCMA's scaled by 1/4 (masses / 64, inertias
+# / 1024, lengths / 4), except the Style 80 and the coupler, whose inertias give the period of
+# thesis Table 3.4 (1.50 s computed; the OLAF's pendulum is not a scaled DCMA's). The
+# counterweights balance the arm exactly. Each body in its frame: mass_kg, com_m [x, y, z],
+# inertia_kgm2 [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass.
+links:             # one per DH row, in R_1 .. R_5
+  - {name: turntable, mass_kg: 156.25, com_m: [0, 0, -0.2], inertia_kgm2: [8.75, 8.75, 10.99, 0, 0, 0]}
+  - {name: inboard, mass_kg: 218.75, com_m: [1.25, 0, 0], inertia_kgm2: [2.46, 113.9, 113.9, 0, 0, 0]}
+  - {name: outboard, mass_kg: 140.625, com_m: [1.125, 0, 0], inertia_kgm2: [1.58, 107.4, 107.4, 0, 0, 0]}
+  - {name: style80, mass_kg: 46.875, com_m: [-0.125, 0.3, 0], inertia_kgm2: [2.2805, 0.456, 2.2805, 0, 0, 0]}
+  - {name: swivel and coupler, mass_kg: 78.125, com_m: [0, 0, 0.125], inertia_kgm2: [2.5, 2.5, 1.0, 0, 0, 0]}
+counterweights:
+  inboard: {mass_kg: 562.5, com_m: [-1.71875, 0, 0], inertia_kgm2: [14.65, 11.72, 20.5, 0, 0, 0]}      # in R_2
+  outboard: {mass_kg: 312.5, com_m: [-1.421875, 0, 0], inertia_kgm2: [7.81, 5.86, 9.77, 0, 0, 0]}     # on the crank
+parallelogram:
+  crank_length_m: 0.75
+  crank: {mass_kg: 23.4375, com_m: [-0.375, 0, 0], inertia_kgm2: [0.186, 1.099, 1.099, 0, 0, 0]}
+  rod: {mass_kg: 23.4375, com_m: [1.25, 0, 0], inertia_kgm2: [0.0586, 12.2, 12.2, 0, 0, 0]}
+style80_damping_nms_rad: 4.97   # 2 % of critical damping of the swing

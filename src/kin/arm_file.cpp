@@ -75,6 +75,63 @@ JointSpec parse_joint(const core::YamlMap& doc, const YAML::Node& node, const st
   return j;
 }
 
+// One body's inertial data {mass_kg, com_m, inertia_kgm2} (docs/dyn.md), validated.
+BodyInertia parse_body(const core::YamlMap& doc, const YAML::Node& node, const std::string& key) {
+  if (!node.IsDefined() || !node.IsMap()) {
+    doc.fail_at(node.IsDefined() ? node : doc.node(), key,
+                "expected a mapping {mass_kg, com_m, inertia_kgm2}");
+  }
+  const core::YamlMap n(node, key, doc.source(),
+                        {"name", "description", "mass_kg", "com_m", "inertia_kgm2"});
+  BodyInertia b;
+  b.mass_kg = n.number("mass_kg", 0.0, 1e7);
+  const std::vector<double> c = n.numbers("com_m", 3, -kMaxLengthM, kMaxLengthM);
+  b.com_m = Eigen::Vector3d(c[0], c[1], c[2]);
+  const std::vector<double> i = n.numbers("inertia_kgm2", 6, -1e12, 1e12);
+  b.inertia_com_kgm2 = BodyInertia::tensor(i[0], i[1], i[2], i[3], i[4], i[5]);
+  const std::string problem = b.inertia_problem();
+  if (!problem.empty()) {
+    n.fail("inertia_kgm2", problem + " ([ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass)");
+  }
+  return b;
+}
+
+// The `links:` list: one body per DH row, in that row's frame.
+void parse_links(const core::YamlMap& doc, int count, std::array<BodyInertia, kMaxDhJoints>& out) {
+  const YAML::Node links =
+      sequence(doc, "links", count,
+               "a list of " + std::to_string(count) + " bodies (one per DH row, in its frame)");
+  for (int i = 0; i < count; ++i) {
+    out[static_cast<std::size_t>(i)] =
+        parse_body(doc, links[static_cast<std::size_t>(i)], "links[" + std::to_string(i) + "]");
+  }
+}
+
+// The inertial data of a loading arm: links, counterweights and parallelogram together.
+LoadingArmInertia parse_loading_arm_inertia(const core::YamlMap& doc) {
+  for (const char* k : {"links", "counterweights", "parallelogram"}) {
+    if (!doc.has(k)) {
+      doc.fail(k, "missing: the inertial data are links, counterweights and parallelogram "
+                  "together (docs/dyn.md)");
+    }
+  }
+  LoadingArmInertia in;
+  std::array<BodyInertia, kMaxDhJoints> links{};
+  parse_links(doc, kArmJointCount, links);
+  for (int i = 0; i < kArmJointCount; ++i) {
+    in.links[static_cast<std::size_t>(i)] = links[static_cast<std::size_t>(i)];
+  }
+  const core::YamlMap cw = doc.map("counterweights", {"inboard", "outboard"});
+  in.inboard_counterweight = parse_body(cw, cw.node("inboard"), cw.full("inboard"));
+  in.outboard_counterweight = parse_body(cw, cw.node("outboard"), cw.full("outboard"));
+  const core::YamlMap pg = doc.map("parallelogram", {"crank_length_m", "crank", "rod"});
+  in.crank_length_m = pg.number("crank_length_m", kMinLinkM, kMaxLengthM);
+  in.crank = parse_body(pg, pg.node("crank"), pg.full("crank"));
+  in.rod = parse_body(pg, pg.node("rod"), pg.full("rod"));
+  doc.read("style80_damping_nms_rad", in.style80_damping_nms_rad, 0.0, 1e9);
+  return in;
+}
+
 // The document's `type` (loading_arm or serial), read before the rest of the keys.
 std::string file_type(const YAML::Node& doc, const std::string& source) {
   if (!doc.IsMap()) {
@@ -102,7 +159,8 @@ ArmModel parse_loading_arm(std::string_view yaml_text, const std::string& source
   const core::YamlMap doc(root, "", source,
                           {"type", "name", "description", "scale", "geometry", "joints",
                            "alpha_minus_beta_range_deg", "parking_deg", "tolerance",
-                           "flanging_area"});
+                           "flanging_area", "links", "counterweights", "parallelogram",
+                           "style80_damping_nms_rad"});
   ArmModel m;
   m.source = source;
   m.name = doc.text("name");
@@ -177,6 +235,10 @@ ArmModel parse_loading_arm(std::string_view yaml_text, const std::string& source
   const auto [h_lo, h_hi] = range_pair(area, "heading_deg", -180.0, 180.0, true);
   m.flanging_area.heading_min_rad = h_lo * kDeg;
   m.flanging_area.heading_max_rad = h_hi * kDeg;
+  if (doc.has("links") || doc.has("counterweights") || doc.has("parallelogram") ||
+      doc.has("style80_damping_nms_rad")) {
+    m.inertia = parse_loading_arm_inertia(doc);
+  }
   try {
     m.validate();
   } catch (const std::invalid_argument& e) {
@@ -191,7 +253,8 @@ SerialArmModel parse_serial_arm(std::string_view yaml_text, const std::string& s
     throw std::invalid_argument(source + ": type: expected serial (this is a loading arm)");
   }
   const core::YamlMap doc(root, "", source,
-                          {"type", "name", "description", "dh", "flange_m", "joints", "home_deg"});
+                          {"type", "name", "description", "dh", "flange_m", "joints", "home_deg",
+                           "links"});
   SerialArmModel m;
   m.source = source;
   m.name = doc.text("name");
@@ -221,6 +284,11 @@ SerialArmModel parse_serial_arm(std::string_view yaml_text, const std::string& s
   m.home = DhVector::Zero(m.chain.joint_count);
   for (std::size_t i = 0; i < home.size(); ++i) {
     m.home[static_cast<Eigen::Index>(i)] = home[i] * kDeg;
+  }
+  if (doc.has("links")) {
+    std::array<BodyInertia, kMaxDhJoints> links{};
+    parse_links(doc, m.chain.joint_count, links);
+    m.links = links;
   }
   try {
     m.validate();

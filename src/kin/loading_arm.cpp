@@ -118,6 +118,7 @@ bool FlangingArea::contains(const Eigen::Vector3d& p) const noexcept {
 void ArmModel::validate() const {
   if (name.empty()) throw std::invalid_argument("name: must not be empty");
   geometry.validate();
+  if (inertia) inertia->validate();
   static const char* kNames[kArmJointCount] = {"phi", "alpha", "beta", "theta", "gamma"};
   for (int i = 0; i < kArmJointCount; ++i) {
     const JointSpec& j = joints[static_cast<std::size_t>(i)];

@@ -10,6 +10,11 @@ namespace mla::kin {
 void SerialArmModel::validate() const {
   if (name.empty()) throw std::invalid_argument("name: must not be empty");
   chain.validate();
+  if (links) {
+    for (int i = 0; i < chain.joint_count; ++i) {
+      (*links)[static_cast<std::size_t>(i)].validate("links[" + std::to_string(i) + "]");
+    }
+  }
   for (int i = 0; i < chain.joint_count; ++i) {
     const JointSpec& j = joints[static_cast<std::size_t>(i)];
     const std::string where = "joints[" + std::to_string(i) + "] (" + j.name + ")";

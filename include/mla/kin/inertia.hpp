@@ -25,6 +25,8 @@ struct BodyInertia {
   // non-finite mass, a non-finite centre of mass, an asymmetric, indefinite or non-physical
   // inertia tensor.
   void validate(const std::string& what) const;
+  // Why the inertia tensor is not physical ("" when it is), e.g. "is not positive definite ...".
+  [[nodiscard]] std::string inertia_problem() const;
   // The tensor [ixx, iyy, izz, ixy, ixz, iyz] of the arm files.
   [[nodiscard]] static Eigen::Matrix3d tensor(double ixx, double iyy, double izz, double ixy,
                                               double ixz, double iyz) noexcept;

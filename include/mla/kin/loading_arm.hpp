@@ -17,9 +17,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <string>
 
 #include "mla/kin/dh.hpp"
+#include "mla/kin/inertia.hpp"
 
 namespace mla::kin {
 
@@ -128,6 +130,9 @@ struct ArmModel {
   double position_tolerance_m = 0;  // coupler tolerance (10 cm full scale, 25 mm at 1/4 scale)
   double orientation_tolerance_rad = 0;
   FlangingArea flanging_area;
+  // The bodies' masses and inertias (links, counterweights, parallelogram), when the arm file
+  // gives them: what mla::dyn needs.
+  std::optional<LoadingArmInertia> inertia;
 
   // Throws std::invalid_argument naming the field and the violated constraint.
   void validate() const;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <string>
 
 #include "mla/kin/dh.hpp"
@@ -25,6 +26,9 @@ struct SerialArmModel {
   DhChain chain;                                 // joints + flange (tool) transform
   std::array<JointSpec, kMaxDhJoints> joints{};  // first chain.joint_count used
   DhVector home = DhVector::Zero(1);             // default initial configuration of the IK [rad]
+  // One body per DH row (the first joint_count used), in its link frame R_j, when the arm file
+  // gives `links:`: what mla::dyn needs.
+  std::optional<std::array<BodyInertia, kMaxDhJoints>> links;
 
   [[nodiscard]] int joint_count() const noexcept { return chain.joint_count; }
   // Throws std::invalid_argument naming the field and the violated constraint.

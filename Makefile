@@ -1,6 +1,6 @@
 # OpenMLA: the two commands are `make demo` and `make test` (README.md).
-#   make test-sanitize   the test suite built with ASan + UBSan (build-sanitize/)
-#   make fuzz            every libFuzzer harness, FUZZ_RUNS inputs each (build-fuzz/, clang)
+#   make test-sanitize   the test suite built with ASan + UBSan (build-sanitize/, clang)
+#   make fuzz            every libFuzzer harness, FUZZ_RUNS inputs each (the same build)
 #   make fuzz-smoke      the same, short (CI)
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
@@ -9,24 +9,25 @@ CMAKE_FLAGS ?=
 CCACHE := $(shell command -v ccache 2>/dev/null)
 LAUNCHER := $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
 
-# Sanitizer builds: optimized (the suite must stay quick), line tables for the reports' stack
-# traces, every finding fatal (cmake/MlaSanitizers.cmake). Benchmarks are not built there.
+# The sanitizer build: clang with ASan + UBSan, optimized (the suite must stay quick), line
+# tables for the reports' stack traces, every finding fatal (cmake/MlaSanitizers.cmake). The
+# same build holds the libFuzzer harnesses, so that the libraries are instrumented and compiled
+# once for both. Benchmarks are not built there.
 SANITIZERS ?= address;undefined
 SANITIZE_DIR ?= build-sanitize
+SANITIZE_CXX ?= clang++-14
 SANITIZE_OPTIMIZE ?= -O2 -g1 -DNDEBUG
 export ASAN_OPTIONS ?= detect_leaks=1
 export UBSAN_OPTIONS ?= print_stacktrace=1:halt_on_error=1
 
-# Fuzzing: clang + libFuzzer + ASan/UBSan; only the libraries and the harnesses are built.
-FUZZ_DIR ?= build-fuzz
-FUZZ_CXX ?= clang++-14
+# Fuzzing: libFuzzer in the sanitizer build.
 FUZZ_RUNS ?= 1000000
 FUZZ_TIME ?= 0
 FUZZ_SMOKE_RUNS ?= 20000
 FUZZ_SMOKE_TIME ?= 30
 FUZZERS ?=
 
-.PHONY: deps configure build demo test bench test-sanitize fuzz-build fuzz fuzz-smoke clean
+.PHONY: deps configure build demo test bench sanitize-configure test-sanitize fuzz-build fuzz fuzz-smoke clean
 
 deps:
 	scripts/install-deps
@@ -46,24 +47,23 @@ test: build
 bench: build
 	scripts/run-benchmarks $(BUILD_DIR)
 
-test-sanitize: deps
-	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SANITIZE_OPTIMIZE)" -DMLA_SANITIZE="$(SANITIZERS)" \
-	  -DMLA_BUILD_BENCH=OFF $(LAUNCHER) $(CMAKE_FLAGS)
+sanitize-configure: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_CXX_COMPILER=$(SANITIZE_CXX) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SANITIZE_OPTIMIZE)" \
+	  -DMLA_SANITIZE="$(SANITIZERS)" -DMLA_FUZZ=ON -DMLA_BUILD_BENCH=OFF $(LAUNCHER) $(CMAKE_FLAGS)
+
+test-sanitize: sanitize-configure
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
 
-fuzz-build: deps
-	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=$(FUZZ_CXX) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SANITIZE_OPTIMIZE)" -DMLA_SANITIZE="$(SANITIZERS)" \
-	  -DMLA_FUZZ=ON -DMLA_BUILD_BENCH=OFF -DMLA_BUILD_EXAMPLES=OFF $(LAUNCHER) $(CMAKE_FLAGS)
-	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_all
+fuzz-build: sanitize-configure
+	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzz_all
 
 fuzz: fuzz-build
-	FUZZ_RUNS=$(FUZZ_RUNS) FUZZ_TIME=$(FUZZ_TIME) scripts/run-fuzzers $(FUZZ_DIR) $(FUZZERS)
+	FUZZ_RUNS=$(FUZZ_RUNS) FUZZ_TIME=$(FUZZ_TIME) scripts/run-fuzzers $(SANITIZE_DIR) $(FUZZERS)
 
 fuzz-smoke: fuzz-build
-	FUZZ_RUNS=$(FUZZ_SMOKE_RUNS) FUZZ_TIME=$(FUZZ_SMOKE_TIME) scripts/run-fuzzers $(FUZZ_DIR) $(FUZZERS)
+	FUZZ_RUNS=$(FUZZ_SMOKE_RUNS) FUZZ_TIME=$(FUZZ_SMOKE_TIME) scripts/run-fuzzers $(SANITIZE_DIR) $(FUZZERS)
 
 clean:
-	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(FUZZ_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)

@@ -11,32 +11,90 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-// The joint transforms of every body at q, computed once and shared by the passes of a split.
-struct JointFrames {
-  std::array<Matrix3d, kMaxBodies> R;  // R_{parent,body}
-  std::array<Vector3d, kMaxBodies> t;  // body origin in the parent frame
+// cos and sin of a constant DH angle: exact for the right angles of every arm here (which
+// saves transcendental calls), std::cos/sin otherwise.
+void cos_sin(double angle, double& c, double& s) noexcept {
+  constexpr double kHalfPi = 1.57079632679489661923;
+  if (angle == 0.0) {
+    c = 1.0, s = 0.0;
+  } else if (angle == kHalfPi || angle == -kHalfPi) {
+    c = 0.0, s = angle > 0.0 ? 1.0 : -1.0;
+  } else {
+    c = std::cos(angle), s = std::sin(angle);
+  }
+}
+
+// X_{parent,body} = Rx(alpha) Tx(d) Rz(theta) Tz(r) (eq. A.4) written out.
+void joint_transform(const kin::DhJoint& j, double s_rad, Matrix3d& R, Vector3d& t) noexcept {
+  double ca, sa, ct, st;
+  cos_sin(j.alpha_rad, ca, sa);
+  cos_sin(s_rad + j.theta_offset_rad, ct, st);
+  R(0, 0) = ct, R(0, 1) = -st, R(0, 2) = 0.0;
+  R(1, 0) = ca * st, R(1, 1) = ca * ct, R(1, 2) = -sa;
+  R(2, 0) = sa * st, R(2, 1) = sa * ct, R(2, 2) = ca;
+  t = Vector3d(j.d_m, -sa * j.r_m, ca * j.r_m);
+}
+
+// A body's non-zero couplings: its joint variable is sum over them of coefficient x q_index.
+struct Coupling {
+  int count = 0;
+  std::array<int, kMaxCoordinates> index;  // the first `count` entries are set
+  std::array<double, kMaxCoordinates> coefficient;
+  [[nodiscard]] double of(const Coordinates& x) const noexcept {
+    double s = 0.0;
+    for (int c = 0; c < count; ++c) {
+      s += coefficient[static_cast<std::size_t>(c)] * x[index[static_cast<std::size_t>(c)]];
+    }
+    return s;
+  }
 };
 
-double joint_variable(const Body& b, const Coordinates& x, int n) noexcept {
-  double s = 0.0;
-  for (int k = 0; k < n; ++k) s += b.coupling[static_cast<std::size_t>(k)] * x[k];
-  return s;
-}
+// Everything a Newton-Euler pass needs of the configuration q, in R_0 coordinates, computed once
+// and shared by the passes of a split: with every vector in R_0 a pass needs no rotation.
+struct Configuration {
+  std::array<Coupling, kMaxBodies> coupling;
+  std::array<Matrix3d, kMaxBodies> R_0b;  // body axes in R_0
+  std::array<Vector3d, kMaxBodies> o;     // body origin in R_0
+  std::array<Vector3d, kMaxBodies> r;     // body origin - parent origin, in R_0
+  std::array<Vector3d, kMaxBodies> z;     // joint axis z_b in R_0
+  std::array<Vector3d, kMaxBodies> c;     // centre of mass - body origin, in R_0
+  std::array<Matrix3d, kMaxBodies> I;     // inertia about the centre of mass, in R_0 axes
+};
 
-JointFrames joint_frames(const Multibody& m, const Coordinates& q) noexcept {
-  JointFrames f;
+Configuration configuration(const Multibody& m, const Coordinates& q) noexcept {
+  Configuration g;
   for (int i = 0; i < m.body_count; ++i) {
-    const Body& b = m.bodies[static_cast<std::size_t>(i)];
-    const Eigen::Isometry3d X = kin::dh_transform(b.joint, joint_variable(b, q, m.coordinate_count));
-    f.R[static_cast<std::size_t>(i)] = X.linear();
-    f.t[static_cast<std::size_t>(i)] = X.translation();
+    const auto ui = static_cast<std::size_t>(i);
+    const Body& b = m.bodies[ui];
+    Coupling& cp = g.coupling[ui];
+    for (int k = 0; k < m.coordinate_count; ++k) {
+      const double coefficient = b.coupling[static_cast<std::size_t>(k)];
+      if (coefficient != 0.0) {
+        cp.index[static_cast<std::size_t>(cp.count)] = k;
+        cp.coefficient[static_cast<std::size_t>(cp.count++)] = coefficient;
+      }
+    }
+    Matrix3d R;
+    Vector3d t;
+    joint_transform(b.joint, cp.of(q), R, t);
+    if (b.parent < 0) {
+      g.R_0b[ui] = R;
+      g.o[ui] = g.r[ui] = t;
+    } else {
+      const auto up = static_cast<std::size_t>(b.parent);
+      g.R_0b[ui] = g.R_0b[up] * R;
+      g.r[ui] = g.R_0b[up] * t;
+      g.o[ui] = g.o[up] + g.r[ui];
+    }
+    g.z[ui] = g.R_0b[ui].col(2);
+    g.c[ui] = g.R_0b[ui] * b.inertia.com_m;
+    g.I[ui] = g.R_0b[ui] * b.inertia.inertia_com_kgm2 * g.R_0b[ui].transpose();
   }
-  return f;
+  return g;
 }
 
-// The inputs of one Newton-Euler pass: the joint rates and accelerations of every body
-// (s-dot, s-ddot) and the base terms. `Velocities` false: every angular velocity is zero (the
-// M, G and B passes), which drops the velocity-product terms.
+// The inputs of one Newton-Euler pass: every body's joint rate and acceleration (s-dot,
+// s-ddot) and the base terms, in R_0.
 struct PassInput {
   std::array<double, kMaxBodies> sd{}, sdd{};
   Vector3d omega0 = Vector3d::Zero();
@@ -44,19 +102,21 @@ struct PassInput {
   Vector3d accel0 = Vector3d::Zero();  // origin acceleration minus gravity
 };
 
+// One Newton-Euler pass (eqs. 3.10-3.24, the thesis' recursion written in R_0 coordinates).
+// `Velocities` false: every angular velocity is zero (the M, G and B passes), which drops the
+// velocity products.
 template <bool Velocities>
-Coordinates newton_euler(const Multibody& m, const JointFrames& f, const PassInput& in) noexcept {
+Coordinates newton_euler(const Multibody& m, const Configuration& g, const PassInput& in) noexcept {
   const int nb = m.body_count;
   std::array<Vector3d, kMaxBodies> w, wd, a, force, moment;
   std::array<bool, kMaxBodies> moving{};  // some acceleration or rate on this body
   const bool base_moving = !in.omega_dot0.isZero(0.0) || !in.accel0.isZero(0.0) ||
                            (Velocities && !in.omega0.isZero(0.0));
-  // Forward: kinematics of every body (eqs. 3.10-3.15), then its inertial wrench at the origin
-  // of its frame (eqs. 3.18-3.22).
+  // Forward: accelerations of every body (eqs. 3.10-3.15), then its inertial wrench about its
+  // origin (eqs. 3.18-3.22).
   for (int i = 0; i < nb; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    const Body& b = m.bodies[ui];
-    const int p = b.parent;
+    const int p = m.bodies[ui].parent;
     const bool parent_moving = p < 0 ? base_moving : moving[static_cast<std::size_t>(p)];
     moving[ui] = parent_moving || in.sdd[ui] != 0.0 || (Velocities && in.sd[ui] != 0.0);
     if (!moving[ui]) {
@@ -70,69 +130,171 @@ Coordinates newton_euler(const Multibody& m, const JointFrames& f, const PassInp
     const Vector3d& wp = p < 0 ? in.omega0 : w[static_cast<std::size_t>(p)];
     const Vector3d& wdp = p < 0 ? in.omega_dot0 : wd[static_cast<std::size_t>(p)];
     const Vector3d& ap = p < 0 ? in.accel0 : a[static_cast<std::size_t>(p)];
-    const Matrix3d& R = f.R[ui];
-    const Vector3d& t = f.t[ui];
-    const Vector3d z = Vector3d::UnitZ();
+    const Vector3d& z = g.z[ui];
+    const Vector3d& r = g.r[ui];
+    const Vector3d& c = g.c[ui];
+    const Matrix3d& I = g.I[ui];
+    const double mass = m.bodies[ui].inertia.mass_kg;
+    Vector3d a_com;
+    Vector3d n_com;
     if constexpr (Velocities) {
-      const Vector3d wp_b = R.transpose() * wp;
-      w[ui] = wp_b + in.sd[ui] * z;
-      wd[ui] = R.transpose() * wdp + wp_b.cross(in.sd[ui] * z) + in.sdd[ui] * z;
-      a[ui] = R.transpose() * (ap + wdp.cross(t) + wp.cross(wp.cross(t)));
+      w[ui] = wp + in.sd[ui] * z;
+      wd[ui] = wdp + in.sdd[ui] * z + wp.cross(in.sd[ui] * z);
+      a[ui] = ap + wdp.cross(r) + wp.cross(wp.cross(r));
+      a_com = a[ui] + wd[ui].cross(c) + w[ui].cross(w[ui].cross(c));
+      n_com = I * wd[ui] + w[ui].cross(I * w[ui]);
     } else {
       w[ui].setZero();
-      wd[ui] = R.transpose() * wdp + in.sdd[ui] * z;
-      a[ui] = R.transpose() * (ap + wdp.cross(t));
+      wd[ui] = wdp + in.sdd[ui] * z;
+      a[ui] = ap + wdp.cross(r);
+      a_com = a[ui] + wd[ui].cross(c);
+      n_com = I * wd[ui];
     }
-    const kin::BodyInertia& I = b.inertia;
-    const Vector3d& c = I.com_m;
-    Vector3d a_com = a[ui] + wd[ui].cross(c);
-    Vector3d n_com = I.inertia_com_kgm2 * wd[ui];
-    if constexpr (Velocities) {
-      a_com += w[ui].cross(w[ui].cross(c));
-      n_com += w[ui].cross(I.inertia_com_kgm2 * w[ui]);
-    }
-    force[ui] = I.mass_kg * a_com;
+    force[ui] = mass * a_com;
     moment[ui] = n_com + c.cross(force[ui]);
   }
-  // Backward: the wrench each joint transmits (eqs. 3.23-3.24 for the tree), projected on the
-  // coordinates through the couplings.
+  // Backward: the wrench each joint transmits, about its origin (eqs. 3.23-3.24 for the tree),
+  // projected on the coordinates through the couplings.
   Coordinates tau = Coordinates::Zero(m.coordinate_count);
   std::array<bool, kMaxBodies> loaded = moving;
   for (int i = nb - 1; i >= 0; --i) {
     const auto ui = static_cast<std::size_t>(i);
     if (!loaded[ui]) continue;
-    const Body& b = m.bodies[ui];
-    const double torque = moment[ui].z();
-    for (int k = 0; k < m.coordinate_count; ++k) {
-      tau[k] += b.coupling[static_cast<std::size_t>(k)] * torque;
+    const double torque = moment[ui].dot(g.z[ui]);
+    const Coupling& cp = g.coupling[ui];
+    for (int k = 0; k < cp.count; ++k) {
+      tau[cp.index[static_cast<std::size_t>(k)]] += cp.coefficient[static_cast<std::size_t>(k)] * torque;
     }
-    if (b.parent >= 0) {
-      const auto up = static_cast<std::size_t>(b.parent);
-      const Vector3d f_p = f.R[ui] * force[ui];
+    const int p = m.bodies[ui].parent;
+    if (p >= 0) {
+      const auto up = static_cast<std::size_t>(p);
       loaded[up] = true;  // a body at rest carries its children's wrench (zeroed above)
-      force[up] += f_p;
-      moment[up] += f.R[ui] * moment[ui] + f.t[ui].cross(f_p);
+      force[up] += force[ui];
+      moment[up] += moment[ui] + g.r[ui].cross(force[ui]);
     }
   }
   return tau;
 }
 
-void set_rates(const Multibody& m, const Coordinates& qd, const Coordinates& qdd, PassInput& in) {
+void set_rates(const Multibody& m, const Configuration& g, const Coordinates& qd,
+               const Coordinates* qdd, PassInput& in) noexcept {
   for (int i = 0; i < m.body_count; ++i) {
-    const Body& b = m.bodies[static_cast<std::size_t>(i)];
-    in.sd[static_cast<std::size_t>(i)] = joint_variable(b, qd, m.coordinate_count);
-    in.sdd[static_cast<std::size_t>(i)] = joint_variable(b, qdd, m.coordinate_count);
+    const auto ui = static_cast<std::size_t>(i);
+    in.sd[ui] = g.coupling[ui].of(qd);
+    in.sdd[ui] = qdd ? g.coupling[ui].of(*qdd) : 0.0;
   }
 }
 
-// Column j of M: unit acceleration of coordinate j, everything else at rest (eq. 3.26).
-Coordinates mass_column(const Multibody& m, const JointFrames& f, int j) noexcept {
+// Column j of M alone: a unit acceleration of coordinate j, everything else at rest (eq. 3.26).
+Coordinates mass_column(const Multibody& m, const Configuration& g, int j) noexcept {
   PassInput in;
   for (int i = 0; i < m.body_count; ++i) {
     in.sdd[static_cast<std::size_t>(i)] =
         m.bodies[static_cast<std::size_t>(i)].coupling[static_cast<std::size_t>(j)];
   }
-  return newton_euler<false>(m, f, in);
+  return newton_euler<false>(m, g, in);
+}
+
+// M, G and B of the split (eqs. 3.25-3.29). Each is the Newton-Euler pass of a motion from rest
+// (no angular velocity anywhere): M's column j the pass of a unit acceleration of coordinate j,
+// B the pass of the base's angular acceleration, G the pass of gravity and the base origin's
+// acceleration. From rest, each of these motions moves every subtree of the tree rigidly, so
+// each pass reduces to the composite inertias of the subtrees (mass, first and second moments,
+// summed once per configuration): the same torques as the body-by-body pass (tests/dyn check
+// them against rnea), at a fraction of its cost.
+struct Composite {
+  double mass = 0.0;
+  Vector3d first = Vector3d::Zero();    // sum m p_G, about the origin of R_0
+  Matrix3d second = Matrix3d::Zero();   // sum m p_G p_G'
+  Matrix3d central = Matrix3d::Zero();  // sum of the bodies' own inertias (about their COMs)
+};
+
+// The force [N per rad/s^2] and the moment about o [N m per rad/s^2] that a unit angular
+// acceleration about the axis z through o needs for the composite `c` at rest:
+// sum m (p - o) x (z x (p - o)) = (tr P) z - P z with P = sum m (p - o)(p - o)'.
+void unit_rotation_wrench(const Composite& c, const Vector3d& o, const Vector3d& z, Vector3d& force,
+                          Vector3d& moment) noexcept {
+  const Vector3d h = c.first - c.mass * o;  // first moment about o
+  force = z.cross(h);
+  const double oz = o.dot(z);
+  const Vector3d P_z = c.second * z - c.first * oz - o * c.first.dot(z) + (c.mass * oz) * o;
+  const double trace_P = c.second.trace() - 2.0 * o.dot(c.first) + c.mass * o.squaredNorm();
+  moment = c.central * z + trace_P * z - P_z;
+}
+
+void composite_terms(const Multibody& m, const Configuration& g, const BaseMotion& base,
+                     DynamicsSplit& s) noexcept {
+  const int n = m.coordinate_count;
+  const int nb = m.body_count;
+  std::array<Composite, kMaxBodies> composite;
+  for (int i = nb - 1; i >= 0; --i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const kin::BodyInertia& I = m.bodies[ui].inertia;
+    Composite& c = composite[ui];
+    const Vector3d p = g.o[ui] + g.c[ui];
+    c.mass += I.mass_kg;
+    c.first += I.mass_kg * p;
+    c.second += I.mass_kg * p * p.transpose();
+    c.central += g.I[ui];
+    const int parent = m.bodies[ui].parent;
+    if (parent >= 0) {
+      Composite& up = composite[static_cast<std::size_t>(parent)];
+      up.mass += c.mass;
+      up.first += c.first;
+      up.second += c.second;
+      up.central += c.central;
+    }
+  }
+  s.M = MassMatrix::Zero(n, n);
+  s.G = Coordinates::Zero(n);
+  s.B = Coordinates::Zero(n);
+  const Vector3d a_linear = base.origin_accel_m_s2 - base.gravity_m_s2;
+  const Vector3d& alpha = base.omega_dot_rad_s2;
+  for (int b = nb - 1; b >= 0; --b) {
+    const auto ub = static_cast<std::size_t>(b);
+    const Coupling& cb = g.coupling[ub];
+    if (cb.count == 0) continue;  // a fixed body is no joint
+    const Composite& c = composite[ub];
+    const Vector3d& o = g.o[ub];
+    const Vector3d& z = g.z[ub];
+    // G and B: the joint's torque when the whole subtree is moved from rest by the base.
+    const double tau_g = z.dot((c.first - c.mass * o).cross(a_linear));
+    const Vector3d n_b = c.central * alpha + (c.second.trace() - o.dot(c.first)) * alpha -
+                         c.second * alpha + c.first * o.dot(alpha);
+    const double tau_b = z.dot(n_b);
+    for (int e = 0; e < cb.count; ++e) {
+      const int k = cb.index[static_cast<std::size_t>(e)];
+      const double ck = cb.coefficient[static_cast<std::size_t>(e)];
+      s.G[k] += ck * tau_g;
+      s.B[k] += ck * tau_b;
+    }
+    // M: a unit acceleration of this joint moves its subtree rigidly; every joint from here to
+    // the base carries the wrench (H_ab of the tree, projected through the couplings).
+    Vector3d force, moment;
+    unit_rotation_wrench(c, o, z, force, moment);
+    for (int a = b; a >= 0; a = m.bodies[static_cast<std::size_t>(a)].parent) {
+      const auto ua = static_cast<std::size_t>(a);
+      const Coupling& ca = g.coupling[ua];
+      if (ca.count == 0) continue;
+      const double h_ab = g.z[ua].dot(moment + (o - g.o[ua]).cross(force));
+      if (ca.count == 1 && cb.count == 1) {  // the common case: one coordinate per joint
+        const double v = ca.coefficient[0] * h_ab * cb.coefficient[0];
+        s.M(ca.index[0], cb.index[0]) += v;
+        if (a != b) s.M(cb.index[0], ca.index[0]) += v;
+        continue;
+      }
+      for (int ea = 0; ea < ca.count; ++ea) {
+        for (int eb = 0; eb < cb.count; ++eb) {
+          const int k = ca.index[static_cast<std::size_t>(ea)];
+          const int l = cb.index[static_cast<std::size_t>(eb)];
+          const double v = ca.coefficient[static_cast<std::size_t>(ea)] * h_ab *
+                           cb.coefficient[static_cast<std::size_t>(eb)];
+          s.M(k, l) += v;
+          if (a != b) s.M(l, k) += v;
+        }
+      }
+    }
+  }
 }
 
 std::string body_label(const Multibody& m, int i) {
@@ -209,42 +371,34 @@ double Multibody::total_mass_kg() const noexcept {
 
 Coordinates rnea(const Multibody& m, const Coordinates& q, const Coordinates& qd,
                  const Coordinates& qdd, const BaseMotion& base) noexcept {
-  const JointFrames f = joint_frames(m, q);
+  const Configuration g = configuration(m, q);
   PassInput in;
-  set_rates(m, qd, qdd, in);
+  set_rates(m, g, qd, &qdd, in);
   in.omega0 = base.omega_rad_s;
   in.omega_dot0 = base.omega_dot_rad_s2;
   in.accel0 = base.origin_accel_m_s2 - base.gravity_m_s2;
-  return newton_euler<true>(m, f, in);
+  return newton_euler<true>(m, g, in);
 }
 
 DynamicsSplit split(const Multibody& m, const Coordinates& q, const Coordinates& qd,
                     const BaseMotion& base) noexcept {
-  const int n = m.coordinate_count;
-  const JointFrames f = joint_frames(m, q);
+  const Configuration g = configuration(m, q);
   DynamicsSplit s;
-  s.M.resize(n, n);
-  for (int j = 0; j < n; ++j) s.M.col(j) = mass_column(m, f, j);
+  composite_terms(m, g, base, s);
   PassInput v;
-  set_rates(m, qd, Coordinates::Zero(n), v);
+  set_rates(m, g, qd, nullptr, v);
   v.omega0 = base.omega_rad_s;
-  s.V = newton_euler<true>(m, f, v);
-  PassInput g;
-  g.accel0 = base.origin_accel_m_s2 - base.gravity_m_s2;
-  s.G = newton_euler<false>(m, f, g);
-  PassInput b;
-  b.omega_dot0 = base.omega_dot_rad_s2;
-  s.B = newton_euler<false>(m, f, b);
+  s.V = newton_euler<true>(m, g, v);
   return s;
 }
 
 BodyPoses body_poses(const Multibody& m, const Coordinates& q) noexcept {
+  const Configuration g = configuration(m, q);
   BodyPoses poses;
   for (int i = 0; i < m.body_count; ++i) {
-    const Body& b = m.bodies[static_cast<std::size_t>(i)];
-    const Eigen::Isometry3d X = kin::dh_transform(b.joint, joint_variable(b, q, m.coordinate_count));
-    poses.X_0b[static_cast<std::size_t>(i)] =
-        b.parent < 0 ? X : poses.X_0b[static_cast<std::size_t>(b.parent)] * X;
+    const auto ui = static_cast<std::size_t>(i);
+    poses.X_0b[ui].linear() = g.R_0b[ui];
+    poses.X_0b[ui].translation() = g.o[ui];
   }
   if (m.tool_body >= 0) {
     poses.X_0tool = poses.X_0b[static_cast<std::size_t>(m.tool_body)] * m.X_body_tool;
@@ -254,7 +408,7 @@ BodyPoses body_poses(const Multibody& m, const Coordinates& q) noexcept {
 
 double kinetic_energy(const Multibody& m, const Coordinates& q, const Coordinates& qd) noexcept {
   // From the bodies' velocities (a recursion of its own, not through M).
-  const JointFrames f = joint_frames(m, q);
+  const Configuration g = configuration(m, q);
   std::array<Vector3d, kMaxBodies> w, v;
   double energy = 0.0;
   for (int i = 0; i < m.body_count; ++i) {
@@ -262,37 +416,34 @@ double kinetic_energy(const Multibody& m, const Coordinates& q, const Coordinate
     const Body& b = m.bodies[ui];
     const Vector3d wp = b.parent < 0 ? Vector3d::Zero() : w[static_cast<std::size_t>(b.parent)];
     const Vector3d vp = b.parent < 0 ? Vector3d::Zero() : v[static_cast<std::size_t>(b.parent)];
-    w[ui] = f.R[ui].transpose() * wp +
-            joint_variable(b, qd, m.coordinate_count) * Vector3d::UnitZ();
-    v[ui] = f.R[ui].transpose() * (vp + wp.cross(f.t[ui]));
-    const Vector3d v_com = v[ui] + w[ui].cross(b.inertia.com_m);
-    energy += 0.5 * b.inertia.mass_kg * v_com.squaredNorm() +
-              0.5 * w[ui].dot(b.inertia.inertia_com_kgm2 * w[ui]);
+    w[ui] = wp + g.coupling[ui].of(qd) * g.z[ui];
+    v[ui] = vp + wp.cross(g.r[ui]);
+    const Vector3d v_com = v[ui] + w[ui].cross(g.c[ui]);
+    energy += 0.5 * b.inertia.mass_kg * v_com.squaredNorm() + 0.5 * w[ui].dot(g.I[ui] * w[ui]);
   }
   return energy;
 }
 
 double potential_energy(const Multibody& m, const Coordinates& q,
                         const Vector3d& gravity_m_s2) noexcept {
-  const BodyPoses poses = body_poses(m, q);
+  const Configuration g = configuration(m, q);
   double energy = 0.0;
   for (int i = 0; i < m.body_count; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    const kin::BodyInertia& I = m.bodies[ui].inertia;
-    energy -= I.mass_kg * gravity_m_s2.dot(poses.X_0b[ui] * I.com_m);
+    energy -= m.bodies[ui].inertia.mass_kg * gravity_m_s2.dot(g.o[ui] + g.c[ui]);
   }
   return energy;
 }
 
 Vector3d centre_of_mass(const Multibody& m, const Coordinates& q) noexcept {
-  const BodyPoses poses = body_poses(m, q);
+  const Configuration g = configuration(m, q);
   Vector3d moment = Vector3d::Zero();
   double mass = 0.0;
   for (int i = 0; i < m.body_count; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    const kin::BodyInertia& I = m.bodies[ui].inertia;
-    moment += I.mass_kg * (poses.X_0b[ui] * I.com_m);
-    mass += I.mass_kg;
+    const double mb = m.bodies[ui].inertia.mass_kg;
+    moment += mb * (g.o[ui] + g.c[ui]);
+    mass += mb;
   }
   return mass > 0.0 ? Vector3d(moment / mass) : Vector3d::Zero();
 }
@@ -318,12 +469,17 @@ Coordinates free_accelerations(const Multibody& m, const Coordinates& q, const C
   }
   if (nf == 0) return qdd;
   // The torque the free joints would need to stay unaccelerated, then M_ff.
-  const Coordinates bias = rnea(m, q, qd, driven, base);
-  const JointFrames f = joint_frames(m, q);
+  const Configuration g = configuration(m, q);
+  PassInput in;
+  set_rates(m, g, qd, &driven, in);
+  in.omega0 = base.omega_rad_s;
+  in.omega_dot0 = base.omega_dot_rad_s2;
+  in.accel0 = base.origin_accel_m_s2 - base.gravity_m_s2;
+  const Coordinates bias = newton_euler<true>(m, g, in);
   MassMatrix M_ff(nf, nf);
   Coordinates rhs(nf);
   for (int c = 0; c < nf; ++c) {
-    const Coordinates column = mass_column(m, f, index[static_cast<std::size_t>(c)]);
+    const Coordinates column = mass_column(m, g, index[static_cast<std::size_t>(c)]);
     for (int r = 0; r < nf; ++r) M_ff(r, c) = column[index[static_cast<std::size_t>(r)]];
     const int k = index[static_cast<std::size_t>(c)];
     rhs[c] = -m.free_damping_nms_rad[static_cast<std::size_t>(k)] * qd[k] - bias[k];

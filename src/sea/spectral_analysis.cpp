@@ -13,14 +13,17 @@ namespace {
 using cd = std::complex<double>;
 
 CrossSpectrum welch(std::span<const double> x, const std::span<const double>* y, double dt,
-                    std::size_t seg) {
+                    std::size_t seg, std::size_t overlap) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("welch: dt_s must be > 0");
   if (seg < 16 || seg > x.size())
     throw std::invalid_argument("welch: segment_length " + std::to_string(seg) +
                                 " must be in [16, " + std::to_string(x.size()) + "]");
   if (y && y->size() != x.size())
     throw std::invalid_argument("welch: x and y must have the same length");
-  const std::size_t bins = seg / 2 + 1, step = seg / 2;
+  if (overlap >= seg)
+    throw std::invalid_argument("welch: overlap " + std::to_string(overlap) +
+                                " samples must be below the segment length " + std::to_string(seg));
+  const std::size_t bins = seg / 2 + 1, step = seg - overlap;
   std::vector<double> window(seg);
   double wsum2 = 0.0;
   for (std::size_t i = 0; i < seg; ++i) {
@@ -89,12 +92,17 @@ CrossSpectrum welch(std::span<const double> x, const std::span<const double>* y,
 }  // namespace
 
 CrossSpectrum welch_psd(std::span<const double> x, double dt_s, std::size_t segment_length) {
-  return welch(x, nullptr, dt_s, segment_length);
+  return welch(x, nullptr, dt_s, segment_length, segment_length / 2);
 }
 
 CrossSpectrum welch_cross(std::span<const double> x, std::span<const double> y, double dt_s,
                           std::size_t segment_length) {
-  return welch(x, &y, dt_s, segment_length);
+  return welch(x, &y, dt_s, segment_length, segment_length / 2);
+}
+
+CrossSpectrum welch_cross(std::span<const double> x, std::span<const double> y, double dt_s,
+                          std::size_t segment_length, std::size_t overlap_samples) {
+  return welch(x, &y, dt_s, segment_length, overlap_samples);
 }
 
 }  // namespace mla::sea

@@ -1,4 +1,4 @@
-// Spectral estimates of sampled signals (Welch's method, Hann window, 50 % overlap), for
+// Spectral estimates of sampled signals (Welch's method, Hann window, 50 % overlap by default), for
 // checking synthesized records against the spectrum and the RAOs, and for the motion-spectra
 // figures. One-sided densities in units^2/Hz.
 #pragma once
@@ -28,5 +28,10 @@ struct CrossSpectrum {
 // Welch auto and cross spectra of x (input) and y (output), same length.
 [[nodiscard]] CrossSpectrum welch_cross(std::span<const double> x, std::span<const double> y,
                                         double dt_s, std::size_t segment_length);
+// The same with `overlap_samples` (< segment_length) shared by consecutive segments: segments
+// start at 0, L - overlap, ... while they fit (scipy.signal.csd's segments, no padding).
+[[nodiscard]] CrossSpectrum welch_cross(std::span<const double> x, std::span<const double> y,
+                                        double dt_s, std::size_t segment_length,
+                                        std::size_t overlap_samples);
 
 }  // namespace mla::sea

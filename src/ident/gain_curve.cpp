@@ -101,7 +101,7 @@ std::vector<double> sweep_levels(const SweepDesign& d) {
 SweepCommand sweep_command(const SweepDesign& d) {
   const std::vector<double> levels = sweep_levels(d);
   const double duration = static_cast<double>(levels.size()) * (d.hold_s + d.rest_s) + d.rest_s;
-  const double samples = std::floor(duration * d.fs_hz) + 1.0;
+  const double samples = std::max(1.0, std::round(duration * d.fs_hz));  // t < duration
   if (samples > kMaxSamples)
     throw std::invalid_argument("the sweep would have " + num(samples) + " samples (more than " +
                                 num(kMaxSamples) + "): a lower fs or shorter holds");

@@ -24,7 +24,8 @@ struct SweepDesign {
   double fine_step = 0.001;     // (0, range]
   double coarse_step = 0.01;    // levels k coarse_step beyond fine_range, (0, range]
   double hold_s = 4.0;          // each level is held this long, > 0
-  double rest_s = 1.0;          // u = 0 between levels (0: none), >= 0
+  double rest_s = 0.0;          // u = 0 between levels (0: none: +a then -a brings the joint
+                                // back), >= 0; a rest shorter than the settling is a bad point
   double fs_hz = 100.0;         // sampling of the command file, > 0
   void validate() const;        // throws std::invalid_argument naming the field and the value
 };

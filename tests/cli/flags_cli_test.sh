@@ -26,6 +26,12 @@ declare -A flags=(
   ["kin ik"]="--flng-attitude --initial-joints --max-iterations --position-tolerance --orientation-tolerance --gain"
   ["pursuit"]="--seed --duration --horizon --steps"
   ["run"]="--seed"
+  ["ident frf"]="--fs --nfft --overlap"
+  ["ident step"]="--settling-band --delay-threshold --final-fraction"
+  ["ident sweep"]="--range --fine-range --fine-step --coarse-step --hold --rest --fs"
+  ["ident gain-curve"]="--degree --settle-fraction --still-threshold"
+  ["ident chirp"]="--fs --amplitude --f0 --f1 --resolution --averages --overlap"
+  ["ident modes"]="--min-coherence --min-bins --max-modes"
 )
 checked=0
 for sub in "${!flags[@]}"; do

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../alloc_counter.hpp"
 #include "mla/core/random.hpp"
 #include "mla/ident/gain_curve.hpp"
 
@@ -96,6 +97,20 @@ TEST(GainCurve, RecoversDeadZoneOffsetAndGainsFromVelocityAndFromPosition) {
                 "(true 2 / 1.6)\n", position ? "position" : "velocity", c.dead_zone_low,
                 c.dead_zone_high, k.low, k.high, c.offset, c.gain_positive, c.gain_negative);
   }
+}
+
+TEST(GainCurve, CompensationIsAllocationFreeAndNoexcept) {
+  const Recording r = run(Curve{}, {});
+  const id::GainCurve c = id::analyze_gain_curve(r.t, r.u, r.w, {});
+  static_assert(noexcept(c.inverse.command(0.1)));
+  double sum = 0.0;
+  mla::test::AllocationScope scope;
+  for (int i = -1000; i <= 1000; ++i) sum += c.inverse.command(1e-3 * i);
+  EXPECT_EQ(scope.count(), 0);
+  EXPECT_TRUE(std::isfinite(sum));
+  // Beyond the swept range the command saturates at the range's end (never extrapolated).
+  EXPECT_DOUBLE_EQ(c.inverse.command(10.0), c.inverse.command(c.inverse.w_max));
+  EXPECT_DOUBLE_EQ(c.inverse.command(-10.0), c.inverse.command(c.inverse.w_min));
 }
 
 TEST(GainCurve, ACurvedGainIsInvertedByTheCubic) {

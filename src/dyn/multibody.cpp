@@ -204,22 +204,20 @@ Coordinates mass_column(const Multibody& m, const Configuration& g, int j) noexc
 // them against rnea), at a fraction of its cost.
 struct Composite {
   double mass = 0.0;
-  Vector3d first = Vector3d::Zero();    // sum m p_G, about the origin of R_0
-  Matrix3d second = Matrix3d::Zero();   // sum m p_G p_G'
-  Matrix3d central = Matrix3d::Zero();  // sum of the bodies' own inertias (about their COMs)
+  Vector3d first = Vector3d::Zero();   // sum m p_G, about the origin of R_0
+  Matrix3d inertia = Matrix3d::Zero();  // the rotational inertia about the origin of R_0
 };
 
 // The force [N per rad/s^2] and the moment about o [N m per rad/s^2] that a unit angular
-// acceleration about the axis z through o needs for the composite `c` at rest:
-// sum m (p - o) x (z x (p - o)) = (tr P) z - P z with P = sum m (p - o)(p - o)'.
+// acceleration about the axis z through o needs for the composite `c` at rest: the inertia about
+// o, J(o) = J(0) - (2 o.h - m |o|^2) 1 + h o' + o h' - m o o', applied to z.
 void unit_rotation_wrench(const Composite& c, const Vector3d& o, const Vector3d& z, Vector3d& force,
                           Vector3d& moment) noexcept {
-  const Vector3d h = c.first - c.mass * o;  // first moment about o
-  force = z.cross(h);
+  const Vector3d& h = c.first;
+  force = z.cross(h - c.mass * o);
   const double oz = o.dot(z);
-  const Vector3d P_z = c.second * z - c.first * oz - o * c.first.dot(z) + (c.mass * oz) * o;
-  const double trace_P = c.second.trace() - 2.0 * o.dot(c.first) + c.mass * o.squaredNorm();
-  moment = c.central * z + trace_P * z - P_z;
+  moment = c.inertia * z - (2.0 * o.dot(h) - c.mass * o.squaredNorm()) * z + oz * h +
+           h.dot(z) * o - (c.mass * oz) * o;
 }
 
 void composite_terms(const Multibody& m, const Configuration& g, const BaseMotion& base,
@@ -234,15 +232,13 @@ void composite_terms(const Multibody& m, const Configuration& g, const BaseMotio
     const Vector3d p = g.o[ui] + g.c[ui];
     c.mass += I.mass_kg;
     c.first += I.mass_kg * p;
-    c.second += I.mass_kg * p * p.transpose();
-    c.central += g.I[ui];
+    c.inertia += g.I[ui] + I.mass_kg * (p.squaredNorm() * Matrix3d::Identity() - p * p.transpose());
     const int parent = m.bodies[ui].parent;
     if (parent >= 0) {
       Composite& up = composite[static_cast<std::size_t>(parent)];
       up.mass += c.mass;
       up.first += c.first;
-      up.second += c.second;
-      up.central += c.central;
+      up.inertia += c.inertia;
     }
   }
   s.M = MassMatrix::Zero(n, n);
@@ -259,9 +255,8 @@ void composite_terms(const Multibody& m, const Configuration& g, const BaseMotio
     const Vector3d& z = g.z[ub];
     // G and B: the joint's torque when the whole subtree is moved from rest by the base.
     const double tau_g = z.dot((c.first - c.mass * o).cross(a_linear));
-    const Vector3d n_b = c.central * alpha + (c.second.trace() - o.dot(c.first)) * alpha -
-                         c.second * alpha + c.first * o.dot(alpha);
-    const double tau_b = z.dot(n_b);
+    // sum of m (p - o) x (alpha x p) + I_G alpha: J(0) alpha - o x (alpha x h).
+    const double tau_b = z.dot(c.inertia * alpha - o.cross(alpha.cross(c.first)));
     for (int e = 0; e < cb.count; ++e) {
       const int k = cb.index[static_cast<std::size_t>(e)];
       const double ck = cb.coefficient[static_cast<std::size_t>(e)];

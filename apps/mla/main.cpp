@@ -26,9 +26,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // `mla kin` answers in JSON, its usage errors too ({"error": ...}, status 1).
+    // `mla kin` and `mla dyn` answer in JSON, their usage errors too ({"error": ...}, status 1).
     const bool help = e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success);
-    if (!help && argc > 1 && std::string_view(argv[1]) == "kin") {
+    if (!help && argc > 1 && (std::string_view(argv[1]) == "kin" || std::string_view(argv[1]) == "dyn")) {
       std::cout << nlohmann::json{{"error", e.what()}}.dump() << "\n";
       return 1;
     }

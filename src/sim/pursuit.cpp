@@ -246,6 +246,8 @@ PursuitResult run_pursuit(const PursuitScenario& scenario, PlannerKind planner,
     for (int j = 0; j < 4; ++j) {
       series.q_target[j].push_back(q_now[j]);
       series.q_ref[j].push_back(out[j].p);
+      series.qd_ref[j].push_back(out[j].v);
+      series.qdd_ref[j].push_back(out[j].a);
       series.setpoint[j].push_back(drive.setpoints()[j]);
     }
     if (t1 >= stats_from) {

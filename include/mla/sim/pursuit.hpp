@@ -75,6 +75,8 @@ struct PursuitSeries {
   std::vector<double> x_err_m;                // ||X_c - X_t||
   std::array<std::vector<double>, 4> q_target;  // phi, alpha, beta, gamma targets [rad]
   std::array<std::vector<double>, 4> q_ref;     // references
+  std::array<std::vector<double>, 4> qd_ref;    // their rates [rad/s] (the generator's state)
+  std::array<std::vector<double>, 4> qdd_ref;   // their accelerations [rad/s^2]
   std::array<std::vector<double>, 4> setpoint;  // set-points fed to the generators
   std::vector<double> manifold_y_m, manifold_z_m;  // manifold position in R_0
 };

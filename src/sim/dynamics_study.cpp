@@ -34,21 +34,29 @@ class DeckMotion {
     }
   }
   // The base motion of R_0 at t [s], and the FLNG attitude (for the inclinometer).
-  [[nodiscard]] dyn::BaseMotion at(double t, kin::FlngAttitude* attitude = nullptr) const noexcept {
+  [[nodiscard]] dyn::BaseMotion at(double t, kin::FlngAttitude* attitude = nullptr) noexcept {
     if (!generator_) {
       dyn::BaseMotion b;
       b.gravity_m_s2 = Eigen::Vector3d(0.0, 0.0, -g_);
       if (attitude) *attitude = {};
       return b;
     }
-    const sea::PoseState foot = generator_->sample(t).arm_foot;
-    if (attitude) *attitude = {foot.pose.roll, foot.pose.pitch, foot.pose.yaw};
-    return dyn::base_motion_from_arm_foot(sea::frame_motion_from_pose(foot), g_);
+    // An RK4 step ends where the next begins (t + h, up to rounding): one sea sample for both.
+    if (!(std::fabs(t - last_t_) <= 1e-12)) {  // (true at first: last_t_ is NaN)
+      last_t_ = t;
+      last_foot_ = generator_->sample(t).arm_foot;
+      last_base_ = dyn::base_motion_from_arm_foot(sea::frame_motion_from_pose(last_foot_), g_);
+    }
+    if (attitude) *attitude = {last_foot_.pose.roll, last_foot_.pose.pitch, last_foot_.pose.yaw};
+    return last_base_;
   }
 
  private:
   double g_;
   std::unique_ptr<sea::StreamingMotionGenerator> generator_;
+  double last_t_ = std::nan("");
+  sea::PoseState last_foot_;
+  dyn::BaseMotion last_base_;
 };
 
 // The actuated joints' prescribed motion at the recorded instants t[k].
@@ -201,7 +209,7 @@ DynamicsStudyResult run_dynamics_study(const PursuitScenario& scenario,
 
   const JointMotion jm = options.hold_joints ? held_joints(scenario, arm)
                                              : pursued_joints(scenario, options.planner, r.pursuit);
-  const DeckMotion deck(scenario, options.gravity_m_s2);
+  DeckMotion deck(scenario, options.gravity_m_s2);
   const int n = model.coordinate_count;
   const double damping = model.free_damping_nms_rad[dyn::kThetaDeck];
   const std::size_t count = jm.t.size();

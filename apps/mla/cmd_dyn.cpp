@@ -199,14 +199,15 @@ void add_state_options(CLI::App* sub, const std::shared_ptr<DynArgs>& a, bool qd
   using mla::cli::add_numbers;
   sub->add_option("--arm", a->arm, "built-in arm: dcma, olaf or iiwa");
   sub->add_option("--arm-file", a->arm_file, "arm file with inertial data (docs/dyn.md)");
-  const std::string coords =
-      "one per coordinate; loading arm: phi,alpha,beta,theta_deck,gamma (theta_deck: the Style "
-      "80 from the downward deck normal), serial robot: its DH joints";
-  add_numbers(*sub, "--q", a->q_deg, {-360.0, 360.0}, "coordinates [deg], " + coords)
-      ->required();
-  add_numbers(*sub, "--qd", a->qd_deg_s, {-1e4, 1e4}, "rates [deg/s], " + coords)->required();
+  sub->footer(
+      "Coordinates, comma-separated (--q=-10,40,30,0,0): a loading arm has five, phi, alpha, "
+      "beta, theta_deck, gamma -- the readings of `mla kin` with theta replaced by theta_deck, "
+      "the Style 80 from the downward deck normal in the arm plane (free: its tau is the torque "
+      "that would hold it); a serial robot has its DH joints. Torques in N m.");
+  add_numbers(*sub, "--q", a->q_deg, {-360.0, 360.0}, "coordinates [deg]")->required();
+  add_numbers(*sub, "--qd", a->qd_deg_s, {-1e4, 1e4}, "rates [deg/s]")->required();
   CLI::Option* qdd = add_numbers(*sub, "--qdd", a->qdd_deg_s2, {-1e6, 1e6},
-                                 qdd_required ? "accelerations [deg/s^2], " + coords
+                                 qdd_required ? "accelerations [deg/s^2]"
                                               : "accelerations [deg/s^2] (optional: adds tau = "
                                                 "M qdd + V + G + B)");
   if (qdd_required) qdd->required();

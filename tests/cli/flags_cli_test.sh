@@ -24,6 +24,9 @@ declare -A flags=(
   ["predict campaign"]="--inputs --restarts --iterations"
   ["kin fk"]="--joints --flng-attitude"
   ["kin ik"]="--flng-attitude --initial-joints --max-iterations --position-tolerance --orientation-tolerance --gain"
+  ["dyn rnea"]="--q --qd --qdd --base-omega --base-omegadot --base-accel --gravity"
+  ["dyn split"]="--q --qd --qdd --base-omega --base-omegadot --base-accel --gravity"
+  ["dyn study"]="--duration --seed --step"
   ["pursuit"]="--seed --duration --horizon --steps"
   ["run"]="--seed"
 )
@@ -54,7 +57,8 @@ for cmd in "pursuit --out /proc/mla/out" "run --quiet --out /proc/mla/out" \
            "sea --duration 3600 --dt 0.1 --seed 1 --out /proc/mla/out.csv" \
            "sea spectrum --out-dir /proc/mla/out" \
            "predict campaign --out /proc/mla/out" \
-           "kin figure --arm dcma --out /proc/mla/out"; do
+           "kin figure --arm dcma --out /proc/mla/out" \
+           "dyn study --scenario dcma-reference-sea --out /proc/mla/out"; do
   start=$SECONDS
   # shellcheck disable=SC2086
   out=$(timeout 20 "$mla" $cmd 2>&1) && fail "mla $cmd accepted"

@@ -356,6 +356,11 @@ DynamicsStudyResult run_dynamics_study(const PursuitScenario& scenario,
       amp[k] = std::sqrt(2.0 * psd.sxx[k] * df);
       if (k > 0) total += psd.sxx[k];
     }
+    double above = 0.0;
+    for (std::size_t k = 1; k < psd.sxx.size(); ++k) {
+      if (psd.frequency_hz[k] > r.first_mode_hz) above += psd.sxx[k];
+    }
+    m.inertial_above_mode_fraction = ratio(above, total);
     double cumulative = 0.0;
     for (std::size_t k = 1; k < psd.sxx.size() && total > 0.0; ++k) {
       cumulative += psd.sxx[k];
@@ -398,7 +403,8 @@ std::string dynamics_study_summary_json(const DynamicsStudyResult& r) {
         {"joint_motion_peak_nm", m.joints_peak_nm},
         {"inertial_share_rms", m.inertial_share_rms},
         {"inertial_share_peak", m.inertial_share_peak},
-        {"inertial_f95_hz", m.inertial_f95_hz}};
+        {"inertial_f95_hz", m.inertial_f95_hz},
+        {"inertial_above_mode_fraction", m.inertial_above_mode_fraction}};
   }
   j["joints"] = joints;
   j["style80"] = {{"swing_amplitude_deg", r.swing_amplitude_deg},

@@ -212,8 +212,10 @@ for k in ["scenario", "arm", "seed", "motion", "planner", "duration_s", "warmup_
 for j in joints:
     m = s["joints"][j]
     for k in ["tau_peak_nm", "tau_rms_nm", "gravity_peak_nm", "inertial_peak_nm", "inertial_rms_nm",
-              "joint_motion_peak_nm", "inertial_share_rms", "inertial_share_peak", "inertial_f95_hz"]:
+              "joint_motion_peak_nm", "inertial_share_rms", "inertial_share_peak", "inertial_f95_hz",
+              "inertial_above_mode_fraction"]:
         assert math.isfinite(m[k]) and m[k] >= 0, (j, k, m)
+    assert m["inertial_above_mode_fraction"] <= 1
     # The peaks over the statistics window, from the CSV.
     first = [i for i, t in enumerate(ts) if t >= s["warmup_s"]][0]
     peak = max(abs(r[col[j + "_tau_Nm"]]) for r in body[first:])

@@ -162,6 +162,11 @@ TEST(DynamicsStudy, SpectraKeepTheVarianceAndTheSummaryFollowsFromTheSeries) {
     }
     EXPECT_LT(below, 0.95 * total);
     EXPECT_GT(m.inertial_f95_hz, 0.0);
+    double above = 0.0;
+    for (std::size_t k = 1; k < r.spectra.frequency_hz.size(); ++k) {
+      if (r.spectra.frequency_hz[k] > r.first_mode_hz) above += r.spectra.psd_nm2_hz[a][k];
+    }
+    EXPECT_NEAR(m.inertial_above_mode_fraction, above / total, 1e-12);
   }
   // The outputs' contract.
   const auto dir = std::filesystem::temp_directory_path() / "mla_dynamics_study_test";

@@ -76,6 +76,8 @@ struct JointTorqueSummary {
   double inertial_share_rms = 0.0, inertial_share_peak = 0.0;
   // The frequency below which 95 % of the inertial torque's spectral energy lies (mean removed).
   double inertial_f95_hz = 0.0;
+  // The share of that energy above the arm's first structural mode.
+  double inertial_above_mode_fraction = 0.0;
 };
 
 struct DynamicsStudyResult {

@@ -1,0 +1,7 @@
+# Dynamics tests, each against an independent reference: KDL's Newton-Euler (test-only
+# dependency), Lagrange's equations by automatic differentiation, closed forms, energy.
+find_package(orocos_kdl REQUIRED)
+
+mla_add_test(NAME dyn_kdl_test SOURCES kdl_test.cpp LIBS mla::dyn ${orocos_kdl_LIBRARIES}
+             LABEL dyn TIMEOUT 300)
+target_include_directories(dyn_kdl_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

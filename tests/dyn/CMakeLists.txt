@@ -5,3 +5,4 @@ find_package(orocos_kdl REQUIRED)
 mla_add_test(NAME dyn_kdl_test SOURCES kdl_test.cpp LIBS mla::dyn ${orocos_kdl_LIBRARIES}
              LABEL dyn TIMEOUT 300)
 target_include_directories(dyn_kdl_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+mla_add_test(NAME dyn_lagrange_test SOURCES lagrange_test.cpp LIBS mla::dyn LABEL dyn TIMEOUT 300)

@@ -6,3 +6,5 @@ mla_add_test(NAME dyn_kdl_test SOURCES kdl_test.cpp LIBS mla::dyn ${orocos_kdl_L
              LABEL dyn TIMEOUT 300)
 target_include_directories(dyn_kdl_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 mla_add_test(NAME dyn_lagrange_test SOURCES lagrange_test.cpp LIBS mla::dyn LABEL dyn TIMEOUT 300)
+mla_add_test(NAME dyn_properties_test SOURCES properties_test.cpp LIBS mla::dyn LABEL dyn
+             TIMEOUT 300)

@@ -8,3 +8,4 @@ target_include_directories(dyn_kdl_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS
 mla_add_test(NAME dyn_lagrange_test SOURCES lagrange_test.cpp LIBS mla::dyn LABEL dyn TIMEOUT 300)
 mla_add_test(NAME dyn_properties_test SOURCES properties_test.cpp LIBS mla::dyn LABEL dyn
              TIMEOUT 300)
+mla_add_test(NAME dyn_pendulum_test SOURCES pendulum_test.cpp LIBS mla::dyn LABEL dyn TIMEOUT 300)

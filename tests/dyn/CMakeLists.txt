@@ -9,3 +9,4 @@ mla_add_test(NAME dyn_lagrange_test SOURCES lagrange_test.cpp LIBS mla::dyn LABE
 mla_add_test(NAME dyn_properties_test SOURCES properties_test.cpp LIBS mla::dyn LABEL dyn
              TIMEOUT 300)
 mla_add_test(NAME dyn_pendulum_test SOURCES pendulum_test.cpp LIBS mla::dyn LABEL dyn TIMEOUT 300)
+mla_add_test(NAME dyn_alloc_test SOURCES alloc_test.cpp LIBS mla::dyn LABEL dyn)

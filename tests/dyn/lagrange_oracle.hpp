@@ -141,6 +141,16 @@ struct EarthBase {
   Eigen::Vector3d omega0 = Eigen::Vector3d::Zero();      // in R_0 [rad/s]
   Eigen::Vector3d omega_dot0 = Eigen::Vector3d::Zero();  // in R_0 [rad/s^2]
   Eigen::Vector3d g = Eigen::Vector3d(0.0, 0.0, -9.81);  // earth frame [m/s^2]
+  // Instead of R0 exp([phi(t)]x) and p(t): a vessel's path in ZYX angles, R(t) = Rz(yaw(t))
+  // Ry(pitch(t)) Rx(roll(t)), each angle quadratic in t, with R_0 at `offset` (vessel axes) from
+  // the vessel's origin p(t): p_0(t) = p(t) + R(t) offset (the time path the sea module models).
+  struct Zyx {
+    bool enabled = false;
+    Eigen::Vector3d angles = Eigen::Vector3d::Zero();  // roll, pitch, yaw at t = 0 [rad]
+    Eigen::Vector3d rates = Eigen::Vector3d::Zero();   // their first derivatives [rad/s]
+    Eigen::Vector3d accels = Eigen::Vector3d::Zero();  // their second derivatives [rad/s^2]
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // [m]
+  } zyx;
 
   // The same motion as the module's BaseMotion (everything in R_0 at t = 0).
   [[nodiscard]] BaseMotion base_motion() const {
@@ -175,9 +185,25 @@ T lagrangian(const Multibody& m, const EarthBase& base, const std::array<T, kMax
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) E[r][c] = E[r][c] + term[r][c];
   }
-  const Mat3<S> Rb = mat<S>(base.R0) * E;
+  Mat3<S> Rb = mat<S>(base.R0) * E;
   Vec3<S> pb;
   for (int r = 0; r < 3; ++r) pb[r] = base.p0[r] + base.v0[r] * ts + (0.5 * base.a[r]) * (ts * ts);
+  if (base.zyx.enabled) {
+    using std::cos;
+    using std::sin;
+    Vec3<S> ang;
+    for (int r = 0; r < 3; ++r) {
+      ang[r] = base.zyx.angles[r] + base.zyx.rates[r] * ts + (0.5 * base.zyx.accels[r]) * (ts * ts);
+    }
+    const S cr = cos(ang[0]), sr = sin(ang[0]), cp = cos(ang[1]), sp = sin(ang[1]),
+            cy = cos(ang[2]), sy = sin(ang[2]);
+    const S o(0.0), l(1.0);
+    const Mat3<S> Rx = {{{l, o, o}, {o, cr, -sr}, {o, sr, cr}}};
+    const Mat3<S> Ry = {{{cp, o, sp}, {o, l, o}, {-sp, o, cp}}};
+    const Mat3<S> Rz = {{{cy, -sy, o}, {sy, cy, o}, {o, o, l}}};
+    Rb = Rz * Ry * Rx;
+    pb = pb + Rb * vec<S>(base.zyx.offset);
+  }
 
   std::array<Mat3<S>, kMaxBodies> R0b;
   std::array<Vec3<S>, kMaxBodies> p0b;

@@ -10,6 +10,7 @@
 
 #include "lagrange_oracle.hpp"
 #include "mla/kin/loading_arm.hpp"
+#include "mla/sea/pose.hpp"
 #include "test_util.hpp"
 
 namespace mla::dyn {
@@ -205,6 +206,47 @@ TEST(DynLagrange, EquivalencePrincipleAndGalileanInvariance) {
   EXPECT_LT(worst_gal, 1e-9);
   std::printf("equivalence principle %.3g, Galilean invariance %.3g (relative)\n", worst_eq,
               worst_gal);
+}
+
+// The bridge from mla::sea: the FLNG's ZYX pose with its derivatives, the arm foot attached to it
+// away from its origin (sea::frame_motion_from_pose, sea::attached_frame), then
+// base_motion_from_arm_foot, give the torques of Lagrange's equations on that very time path
+// (angles quadratic in time, the foot's position the vessel's plus R(t) offset).
+TEST(DynLagrange, ArmFootMotionFromTheSeaModule) {
+  core::Random rng(208);
+  double worst = 0.0;
+  for (const char* name : {"dcma", "olaf", "iiwa"}) {
+    const Multibody m = test::arm_model(name);
+    for (int c = 0; c < test::scaled(20); ++c) {
+      sea::PoseState flng;
+      for (int i = 0; i < 6; ++i) {
+        const double big = i < 3 ? 10.0 : 0.3;
+        flng.pose[i] = rng.uniform(-big, big);
+        flng.rate[i] = rng.uniform(-big, big) * 0.2;
+        flng.accel[i] = rng.uniform(-big, big) * 0.2;
+      }
+      const Eigen::Vector3d offset = test::random_vector(rng, 60.0);
+      const sea::FrameMotion foot = sea::attached_frame(sea::frame_motion_from_pose(flng), offset,
+                                                        Eigen::Matrix3d::Identity());
+      EarthBase path;
+      path.R0.setIdentity();
+      path.p0 = Eigen::Vector3d(flng.pose.x, flng.pose.y, flng.pose.z);
+      path.v0 = Eigen::Vector3d(flng.rate.x, flng.rate.y, flng.rate.z);
+      path.a = Eigen::Vector3d(flng.accel.x, flng.accel.y, flng.accel.z);
+      path.zyx.enabled = true;
+      path.zyx.angles = Eigen::Vector3d(flng.pose.roll, flng.pose.pitch, flng.pose.yaw);
+      path.zyx.rates = Eigen::Vector3d(flng.rate.roll, flng.rate.pitch, flng.rate.yaw);
+      path.zyx.accels = Eigen::Vector3d(flng.accel.roll, flng.accel.pitch, flng.accel.yaw);
+      path.zyx.offset = offset;
+      const State s = random_state(rng, m);
+      const Coordinates reference = lagrange_tau(m, path, s.q, s.qd, s.qdd);
+      const Coordinates tau = rnea(m, s.q, s.qd, s.qdd, base_motion_from_arm_foot(foot, 9.81));
+      const double e = relative_error(tau, reference, 1e-12);
+      EXPECT_LT(e, 1e-9) << name << " case " << c;
+      worst = std::max(worst, e);
+    }
+  }
+  std::printf("sea arm-foot motion -> rnea vs Lagrange on the ZYX path: %.3g relative\n", worst);
 }
 
 // The parallelogram is a closed loop: the rod, hung from the crank pin with the inboard link's

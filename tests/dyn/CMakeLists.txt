@@ -11,3 +11,4 @@ mla_add_test(NAME dyn_properties_test SOURCES properties_test.cpp LIBS mla::dyn 
 mla_add_test(NAME dyn_pendulum_test SOURCES pendulum_test.cpp LIBS mla::dyn LABEL dyn TIMEOUT 300)
 mla_add_test(NAME dyn_alloc_test SOURCES alloc_test.cpp LIBS mla::dyn LABEL dyn)
 mla_add_test(NAME dyn_model_test SOURCES model_test.cpp LIBS mla::dyn LABEL dyn)
+mla_add_test(NAME dyn_energy_test SOURCES energy_test.cpp LIBS mla::dyn LABEL dyn TIMEOUT 300)

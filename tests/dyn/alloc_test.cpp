@@ -20,7 +20,8 @@ static_assert(noexcept(rnea(any_model(), any_x(), any_x(), any_x(), any_base()))
 static_assert(noexcept(split(any_model(), any_x(), any_x(), any_base())));
 static_assert(noexcept(body_poses(any_model(), any_x())));
 static_assert(noexcept(kinetic_energy(any_model(), any_x(), any_x())));
-static_assert(noexcept(potential_energy(any_model(), any_x(), std::declval<const Eigen::Vector3d&>())));
+static_assert(noexcept(potential_energy(any_model(), any_x(),
+                                        std::declval<const Eigen::Vector3d&>())));
 static_assert(noexcept(centre_of_mass(any_model(), any_x())));
 static_assert(noexcept(forward_dynamics(any_model(), any_x(), any_x(), any_x(), any_base())));
 static_assert(noexcept(free_accelerations(any_model(), any_x(), any_x(), any_x(), any_base())));
@@ -77,8 +78,9 @@ TEST(DynAllocations, RealTimePathsAllocateNothing) {
         if (n == kLoadingArmCoordinates && m.name != "iiwa") {
           sink += style80_period_s(m, q);
           const kin::FlngAttitude att{0.01, -0.02, 0.3};
-          sink += readings_from_coordinates(coordinates_from_readings(kin::JointReadings{}, att), att)
-                      .alpha_rad;
+          sink +=
+              readings_from_coordinates(coordinates_from_readings(kin::JointReadings{}, att), att)
+                  .alpha_rad;
         }
         sink += base_motion_from_arm_foot(sea::FrameMotion{}).gravity_m_s2.z();
       }

@@ -136,10 +136,13 @@ TEST(DynKdl, DetectsAPerturbedInertia) {
   x[1] = 0.7;
   x[3] = -1.0;
   for (unsigned j = 0; j < 7; ++j) q(j) = x[j];
-  ASSERT_GE(solver.CartToJnt(q, qd, qdd, KDL::Wrenches(chain.getNrOfSegments(), KDL::Wrench::Zero()), tau), 0);
+  ASSERT_GE(solver.CartToJnt(q, qd, qdd,
+                             KDL::Wrenches(chain.getNrOfSegments(), KDL::Wrench::Zero()), tau),
+            0);
   const Coordinates ours = rnea(model, x, Coordinates::Zero(7), Coordinates::Zero(7), BaseMotion{});
   double diff = 0.0;
-  for (int j = 0; j < 7; ++j) diff = std::max(diff, std::abs(ours[j] - tau(static_cast<unsigned>(j))));
+  for (int j = 0; j < 7; ++j)
+    diff = std::max(diff, std::abs(ours[j] - tau(static_cast<unsigned>(j))));
   EXPECT_GT(diff, 1e-3);
 }
 

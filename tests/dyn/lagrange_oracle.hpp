@@ -33,73 +33,123 @@ struct Dual {
   Dual(const T& value, const T& derivative) : v(value), d(derivative) {}
 };
 
-template <class T> Dual<T> operator+(const Dual<T>& a, const Dual<T>& b) { return {a.v + b.v, a.d + b.d}; }
-template <class T> Dual<T> operator-(const Dual<T>& a, const Dual<T>& b) { return {a.v - b.v, a.d - b.d}; }
-template <class T> Dual<T> operator-(const Dual<T>& a) { return {-a.v, -a.d}; }
-template <class T> Dual<T> operator*(const Dual<T>& a, const Dual<T>& b) {
+template <class T>
+Dual<T> operator+(const Dual<T>& a, const Dual<T>& b) {
+  return {a.v + b.v, a.d + b.d};
+}
+template <class T>
+Dual<T> operator-(const Dual<T>& a, const Dual<T>& b) {
+  return {a.v - b.v, a.d - b.d};
+}
+template <class T>
+Dual<T> operator-(const Dual<T>& a) {
+  return {-a.v, -a.d};
+}
+template <class T>
+Dual<T> operator*(const Dual<T>& a, const Dual<T>& b) {
   return {a.v * b.v, a.v * b.d + a.d * b.v};
 }
-template <class T> Dual<T> operator*(double s, const Dual<T>& a) { return {s * a.v, s * a.d}; }
-template <class T> Dual<T> operator*(const Dual<T>& a, double s) { return {s * a.v, s * a.d}; }
-template <class T> Dual<T> operator+(const Dual<T>& a, double s) { return {a.v + s, a.d}; }
-template <class T> Dual<T> operator+(double s, const Dual<T>& a) { return {a.v + s, a.d}; }
-template <class T> Dual<T>& operator+=(Dual<T>& a, const Dual<T>& b) { return a = a + b; }
+template <class T>
+Dual<T> operator*(double s, const Dual<T>& a) {
+  return {s * a.v, s * a.d};
+}
+template <class T>
+Dual<T> operator*(const Dual<T>& a, double s) {
+  return {s * a.v, s * a.d};
+}
+template <class T>
+Dual<T> operator+(const Dual<T>& a, double s) {
+  return {a.v + s, a.d};
+}
+template <class T>
+Dual<T> operator+(double s, const Dual<T>& a) {
+  return {a.v + s, a.d};
+}
+template <class T>
+Dual<T>& operator+=(Dual<T>& a, const Dual<T>& b) {
+  return a = a + b;
+}
 
-template <class T> Dual<T> sin(const Dual<T>& x);
-template <class T> Dual<T> cos(const Dual<T>& x);
-template <class T> Dual<T> sin(const Dual<T>& x) {
+template <class T>
+Dual<T> sin(const Dual<T>& x);
+template <class T>
+Dual<T> cos(const Dual<T>& x);
+template <class T>
+Dual<T> sin(const Dual<T>& x) {
   using std::cos;
   using std::sin;
   return {sin(x.v), cos(x.v) * x.d};
 }
-template <class T> Dual<T> cos(const Dual<T>& x) {
+template <class T>
+Dual<T> cos(const Dual<T>& x) {
   using std::cos;
   using std::sin;
   return {cos(x.v), -(sin(x.v) * x.d)};
 }
 
-template <class S> using Vec3 = std::array<S, 3>;
-template <class S> using Mat3 = std::array<std::array<S, 3>, 3>;  // [row][column]
+template <class S>
+using Vec3 = std::array<S, 3>;
+template <class S>
+using Mat3 = std::array<std::array<S, 3>, 3>;  // [row][column]
 
-template <class S> Mat3<S> mat(const Eigen::Matrix3d& M) {
+template <class S>
+Mat3<S> mat(const Eigen::Matrix3d& M) {
   Mat3<S> out;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) out[r][c] = S(M(r, c));
   return out;
 }
-template <class S> Vec3<S> vec(const Eigen::Vector3d& v) { return {S(v.x()), S(v.y()), S(v.z())}; }
-template <class S> Mat3<S> identity() {
+template <class S>
+Vec3<S> vec(const Eigen::Vector3d& v) {
+  return {S(v.x()), S(v.y()), S(v.z())};
+}
+template <class S>
+Mat3<S> identity() {
   Mat3<S> I;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) I[r][c] = S(r == c ? 1.0 : 0.0);
   return I;
 }
-template <class S> Mat3<S> operator*(const Mat3<S>& A, const Mat3<S>& B) {
+template <class S>
+Mat3<S> operator*(const Mat3<S>& A, const Mat3<S>& B) {
   Mat3<S> C;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) C[r][c] = A[r][0] * B[0][c] + A[r][1] * B[1][c] + A[r][2] * B[2][c];
   return C;
 }
-template <class S> Vec3<S> operator*(const Mat3<S>& A, const Vec3<S>& x) {
+template <class S>
+Vec3<S> operator*(const Mat3<S>& A, const Vec3<S>& x) {
   Vec3<S> y;
   for (int r = 0; r < 3; ++r) y[r] = A[r][0] * x[0] + A[r][1] * x[1] + A[r][2] * x[2];
   return y;
 }
-template <class S> Mat3<S> transpose(const Mat3<S>& A) {
+template <class S>
+Mat3<S> transpose(const Mat3<S>& A) {
   Mat3<S> B;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) B[r][c] = A[c][r];
   return B;
 }
-template <class S> Vec3<S> operator+(const Vec3<S>& a, const Vec3<S>& b) {
+template <class S>
+Vec3<S> operator+(const Vec3<S>& a, const Vec3<S>& b) {
   return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
 }
-template <class S> Vec3<S> scale(double s, const Vec3<S>& a) { return {s * a[0], s * a[1], s * a[2]}; }
-template <class S> Vec3<S> scale(const S& s, const Vec3<S>& a) { return {s * a[0], s * a[1], s * a[2]}; }
-template <class S> S dot(const Vec3<S>& a, const Vec3<S>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+template <class S>
+Vec3<S> scale(double s, const Vec3<S>& a) {
+  return {s * a[0], s * a[1], s * a[2]};
+}
+template <class S>
+Vec3<S> scale(const S& s, const Vec3<S>& a) {
+  return {s * a[0], s * a[1], s * a[2]};
+}
+template <class S>
+S dot(const Vec3<S>& a, const Vec3<S>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 // X = Rx(alpha) Tx(d) Rz(theta) Tz(r), written out: R = Rx(alpha) Rz(theta), p = d x + r R z.
-template <class S> void dh(const kin::DhJoint& j, const S& theta, Mat3<S>& R, Vec3<S>& p) {
+template <class S>
+void dh(const kin::DhJoint& j, const S& theta, Mat3<S>& R, Vec3<S>& p) {
   using std::cos;
   using std::sin;
   const double ca = std::cos(j.alpha_rad), sa = std::sin(j.alpha_rad);
@@ -134,10 +184,10 @@ void tree_poses(const Multibody& m, const std::array<S, kMaxCoordinates>& q,
 
 // The base's motion in the earth frame (the parameters of R(t) and p(t) above).
 struct EarthBase {
-  Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();  // R_earth,0 at t = 0
-  Eigen::Vector3d p0 = Eigen::Vector3d::Zero();      // earth frame [m]
-  Eigen::Vector3d v0 = Eigen::Vector3d::Zero();      // earth frame [m/s]
-  Eigen::Vector3d a = Eigen::Vector3d::Zero();       // earth frame [m/s^2]
+  Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();      // R_earth,0 at t = 0
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero();          // earth frame [m]
+  Eigen::Vector3d v0 = Eigen::Vector3d::Zero();          // earth frame [m/s]
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();           // earth frame [m/s^2]
   Eigen::Vector3d omega0 = Eigen::Vector3d::Zero();      // in R_0 [rad/s]
   Eigen::Vector3d omega_dot0 = Eigen::Vector3d::Zero();  // in R_0 [rad/s^2]
   Eigen::Vector3d g = Eigen::Vector3d(0.0, 0.0, -9.81);  // earth frame [m/s^2]
@@ -170,7 +220,8 @@ T lagrangian(const Multibody& m, const EarthBase& base, const std::array<T, kMax
   using S = Dual<T>;  // the velocity tangent: (q + qd eps, t + eps)
   std::array<S, kMaxCoordinates> qs{};
   for (int k = 0; k < m.coordinate_count; ++k) {
-    qs[static_cast<std::size_t>(k)] = S(q[static_cast<std::size_t>(k)], qd[static_cast<std::size_t>(k)]);
+    qs[static_cast<std::size_t>(k)] =
+        S(q[static_cast<std::size_t>(k)], qd[static_cast<std::size_t>(k)]);
   }
   const S ts(t, T(1.0));
   // R(t) = R0 exp([phi]x), by its series.

@@ -155,14 +155,17 @@ TEST(DynLagrange, EachSplitTermMatches) {
       }
       EarthBase spin = rest;
       spin.omega0 = full.omega0;
-      worst_V = std::max(worst_V, relative_error(sp.V, lagrange_tau(m, spin, s.q, s.qd, zero), 1e-9));
+      worst_V =
+          std::max(worst_V, relative_error(sp.V, lagrange_tau(m, spin, s.q, s.qd, zero), 1e-9));
       EarthBase weight = rest;
       weight.g = full.g;
       weight.a = full.a;
-      worst_G = std::max(worst_G, relative_error(sp.G, lagrange_tau(m, weight, s.q, zero, zero), 1e-9));
+      worst_G =
+          std::max(worst_G, relative_error(sp.G, lagrange_tau(m, weight, s.q, zero, zero), 1e-9));
       EarthBase turn = rest;
       turn.omega_dot0 = full.omega_dot0;
-      worst_B = std::max(worst_B, relative_error(sp.B, lagrange_tau(m, turn, s.q, zero, zero), 1e-9));
+      worst_B =
+          std::max(worst_B, relative_error(sp.B, lagrange_tau(m, turn, s.q, zero, zero), 1e-9));
     }
   }
   EXPECT_LT(worst_M, 1e-9);
@@ -277,9 +280,10 @@ TEST(DynLagrange, ParallelogramClosesAndToolIsTheCoupler) {
       std::array<test::Vec3<double>, kMaxBodies> p;
       test::tree_poses(m, qa, R, p);
       const auto col = [&](int body, int axis) {
-        return Eigen::Vector3d(R[static_cast<std::size_t>(body)][0][static_cast<std::size_t>(axis)],
-                               R[static_cast<std::size_t>(body)][1][static_cast<std::size_t>(axis)],
-                               R[static_cast<std::size_t>(body)][2][static_cast<std::size_t>(axis)]);
+        return Eigen::Vector3d(
+            R[static_cast<std::size_t>(body)][0][static_cast<std::size_t>(axis)],
+            R[static_cast<std::size_t>(body)][1][static_cast<std::size_t>(axis)],
+            R[static_cast<std::size_t>(body)][2][static_cast<std::size_t>(axis)]);
       };
       const auto origin = [&](int body) {
         const auto& v = p[static_cast<std::size_t>(body)];

@@ -87,13 +87,12 @@ TEST(DynPendulum, ChosenInertiasGiveTheThesisPeriods) {
   for (const auto& [name, thesis_s] : {std::pair{"olaf", 1.50}, std::pair{"dcma", 3.70}}) {
     const kin::ArmModel arm = kin::load_builtin_loading_arm(name);
     const Pendulum p = closed_form(arm, 0.0);
-    const double T = style80_period_s(loading_arm_multibody(arm), coordinates_from_readings(
-                                                                      arm.parking, {}),
-                                      kG);
+    const double T = style80_period_s(loading_arm_multibody(arm),
+                                      coordinates_from_readings(arm.parking, {}), kG);
     EXPECT_NEAR(T, thesis_s, 0.05 * thesis_s) << name;
     EXPECT_NEAR(p.period_s, thesis_s, 0.05 * thesis_s) << name;
-    std::printf("%s: Style 80 period %.4f s (closed form %.4f s; thesis Table 3.4: %.2f s)\n",
-                name, T, p.period_s, thesis_s);
+    std::printf("%s: Style 80 period %.4f s (closed form %.4f s; thesis Table 3.4: %.2f s)\n", name,
+                T, p.period_s, thesis_s);
   }
 }
 
@@ -108,9 +107,9 @@ std::vector<double> upward_crossings(const std::vector<double>& theta, double h)
   return t;
 }
 
-// Released from 1 deg on a level deck, the other joints held, the Style 80 swings with the
-// period of the closed form (corrected for the amplitude: T0 (1 + theta0^2 / 16)), and its
-// bearing damping takes the energy 2 % of critical damping takes, -integral c qd^2 dt.
+// Released from 1 deg on a level deck, the other joints held, the Style 80 swings (RK4 at 2 ms)
+// with the period of the closed form (corrected for the amplitude: T0 (1 + theta0^2 / 16)), and
+// its bearing damping, 2 % of critical, takes the energy -integral c qd^2 dt.
 TEST(DynPendulum, FreeSwingHasThePeriodAndTheDamping) {
   for (const char* name : {"olaf", "dcma"}) {
     const kin::ArmModel arm = kin::load_builtin_loading_arm(name);
@@ -127,7 +126,7 @@ TEST(DynPendulum, FreeSwingHasThePeriodAndTheDamping) {
     const auto prescribed = [&](double) {
       return PrescribedMotion{held, Coordinates::Zero(5), Coordinates::Zero(5), level};
     };
-    const double theta0 = 1.0 * kDeg, h = 1e-3;
+    const double theta0 = 1.0 * kDeg, h = 2e-3;
     const int steps = static_cast<int>(4.0 * p.period_s / h);  // 4 upward crossings
     for (const Multibody* m : std::array<const Multibody*, 2>{&undamped, &damped}) {
       Coordinates q = held, qd = Coordinates::Zero(5);
@@ -154,18 +153,76 @@ TEST(DynPendulum, FreeSwingHasThePeriodAndTheDamping) {
                     period, expected, std::abs(period - expected) / expected);
       } else {
         // The damped period T0 / sqrt(1 - zeta^2), and the energy balance.
-        const double expected = p.period_s * (1.0 + theta0 * theta0 / 16.0) /
-                                std::sqrt(1.0 - zeta * zeta);
+        const double expected =
+            p.period_s * (1.0 + theta0 * theta0 / 16.0) / std::sqrt(1.0 - zeta * zeta);
         EXPECT_NEAR(period, expected, 1e-4 * expected) << name;
         const double swing_energy = p.m_l * kG * (1.0 - std::cos(theta0));
         EXPECT_NEAR(E0 - E1, dissipated, 1e-5 * swing_energy) << name;
         EXPECT_GT(dissipated, 0.5 * swing_energy) << name;  // most of the swing is gone
-        std::printf("%s: damped swing %.6f s (expected %.6f s); dissipated %.6g J vs energy lost "
-                    "%.6g J\n",
-                    name, period, expected, dissipated, E0 - E1);
+        std::printf(
+            "%s: damped swing %.6f s (expected %.6f s); dissipated %.6g J vs energy lost "
+            "%.6g J\n",
+            name, period, expected, dissipated, E0 - E1);
       }
     }
   }
+}
+
+// The Style 80 swinging while the slew, inboard, outboard and swivel joints move (quadratic
+// trajectories) on a deck that turns and accelerates: rk4_free_step at 1 ms against a classical
+// RK4 of the whole state (driven coordinates included, their accelerations prescribed) at
+// 0.25 ms, written here. Both are 4th order: they agree to O(h^4); a stage evaluated at the wrong
+// time or with the wrong driven state would leave an error of O(h) or O(h^2).
+TEST(DynPendulum, SwingUnderMovingJointsMatchesAnIndependentIntegration) {
+  const Multibody m = test::arm_model("olaf");
+  BaseMotion deck;
+  deck.omega_rad_s = Eigen::Vector3d(0.02, -0.03, 0.01);
+  deck.omega_dot_rad_s2 = Eigen::Vector3d(0.01, 0.02, -0.01);
+  deck.origin_accel_m_s2 = Eigen::Vector3d(0.3, -0.2, 0.5);
+  Coordinates q0(5), v(5), a(5);
+  q0 << 0.1, 0.9, 0.6, 0.0, 0.3;
+  v << 0.05, -0.04, 0.06, 0.0, 0.1;
+  a << -0.02, 0.03, -0.05, 0.0, 0.04;
+  const auto prescribed = [&](double t) {
+    return PrescribedMotion{q0 + v * t + 0.5 * a * t * t, v + a * t, a, deck};
+  };
+  const double duration = 2.0;
+  // rk4_free_step at 1 ms.
+  Coordinates q = q0, qd = v;
+  q[kThetaDeck] = 2.0 * kDeg;
+  qd[kThetaDeck] = 0.0;
+  const Coordinates start_q = q, start_qd = qd;
+  constexpr double h = 1e-3;
+  for (int s = 0; s < static_cast<int>(duration / h + 0.5); ++s) {
+    rk4_free_step(m, s * h, h, q, qd, prescribed);
+  }
+  // The reference: RK4 of x = (q, qd), x' = (qd, a with the free entry from free_accelerations).
+  const auto rate = [&](const Coordinates& x, const Coordinates& xd, Coordinates& dx,
+                        Coordinates& dxd) {
+    dx = xd;
+    dxd = free_accelerations(m, x, xd, a, deck);
+  };
+  Coordinates x = start_q, xd = start_qd;
+  constexpr double hr = 2.5e-4;
+  Coordinates k1(5), l1(5), k2(5), l2(5), k3(5), l3(5), k4(5), l4(5);
+  for (int s = 0; s < static_cast<int>(duration / hr + 0.5); ++s) {
+    rate(x, xd, k1, l1);
+    rate(x + 0.5 * hr * k1, xd + 0.5 * hr * l1, k2, l2);
+    rate(x + 0.5 * hr * k2, xd + 0.5 * hr * l2, k3, l3);
+    rate(x + hr * k3, xd + hr * l3, k4, l4);
+    x += (hr / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    xd += (hr / 6.0) * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+  }
+  const PrescribedMotion end = prescribed(duration);
+  for (int k : {kPhi, kAlpha, kBeta, kGamma}) {
+    EXPECT_NEAR(q[k], end.q[k], 1e-12);
+    EXPECT_NEAR(x[k], end.q[k], 1e-10);
+  }
+  EXPECT_NEAR(q[kThetaDeck], x[kThetaDeck], 1e-9);
+  EXPECT_NEAR(qd[kThetaDeck], xd[kThetaDeck], 1e-8);
+  EXPECT_GT(std::abs(q[kThetaDeck] - start_q[kThetaDeck]), 1e-3);  // it did swing
+  std::printf("Style 80 under moving joints: rk4_free_step vs reference %.3g rad, %.3g rad/s\n",
+              std::abs(q[kThetaDeck] - x[kThetaDeck]), std::abs(qd[kThetaDeck] - xd[kThetaDeck]));
 }
 
 // On a tilted deck the Style 80 hangs at the kinematic model's equilibrium: the readings' theta = 0
@@ -199,7 +256,8 @@ TEST(DynPendulum, GravityEquilibriumOnATiltedDeckIsTheKinematicModels) {
       q[kThetaDeck] = 0.0;
       off = std::max(off, std::abs(split(m, q, zero, base).G[kThetaDeck]) / scale);
       // And the readings map back.
-      const kin::JointReadings back = readings_from_coordinates(coordinates_from_readings(r, att), att);
+      const kin::JointReadings back =
+          readings_from_coordinates(coordinates_from_readings(r, att), att);
       EXPECT_NEAR(back.theta_rad, 0.0, 1e-15);
       EXPECT_NEAR(back.beta_rad, r.beta_rad, 1e-15);
     }

@@ -2,8 +2,7 @@
 // symbols of finite-difference derivatives of M; M-dot - 2C skew-symmetric; the split's own
 // identity tau = M qdd + V + G + B; the counterweights' exact balance of the loading arms and the
 // slew's gravity torque on a tilted deck in closed form; the energies by two methods; forward
-// dynamics and the free joints' accelerations as inverses of Newton-Euler; energy conservation of
-// an unactuated arm integrated by RK4.
+// dynamics and the free joints' accelerations as inverses of Newton-Euler.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -63,7 +62,8 @@ TEST(DynProperties, MassMatrixIsSymmetricPositiveDefinite) {
     for (int c = 0; c < test::scaled(50); ++c) {
       const int n = m.coordinate_count;
       const Coordinates q = test::random_coordinates(rng, n, kPi);
-      const MassMatrix M = split(m, q, test::random_coordinates(rng, n, 1.0), test::random_base(rng)).M;
+      const MassMatrix M =
+          split(m, q, test::random_coordinates(rng, n, 1.0), test::random_base(rng)).M;
       const double scale = M.cwiseAbs().maxCoeff();
       worst_asym = std::max(worst_asym, (M - M.transpose()).cwiseAbs().maxCoeff() / scale);
       const Eigen::VectorXd eig =
@@ -84,8 +84,8 @@ TEST(DynProperties, MassMatrixOfRandomTreesIsSymmetricPositiveSemidefinite) {
     const Multibody m = test::random_tree(rng, 1 + static_cast<int>(rng.index(kMaxCoordinates)),
                                           1 + static_cast<int>(rng.index(kMaxBodies)));
     const int n = m.coordinate_count;
-    const MassMatrix M = split(m, test::random_coordinates(rng, n, kPi), Coordinates::Zero(n),
-                               BaseMotion{}).M;
+    const MassMatrix M =
+        split(m, test::random_coordinates(rng, n, kPi), Coordinates::Zero(n), BaseMotion{}).M;
     const double scale = M.cwiseAbs().maxCoeff();
     EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-13 * scale);
     const Eigen::VectorXd eig =
@@ -178,9 +178,10 @@ TEST(DynProperties, CounterweightsBalanceTheLoadingArms) {
     EXPECT_LT(worst_balance, 1e-9) << name;
     EXPECT_LT(worst_slew, 1e-12) << name;
     EXPECT_GT(largest_slew, 1e-3 * scale) << name;  // the closed form is not trivially zero
-    std::printf("%s: inboard/outboard gravity torque %.3g of m g d3 = %.4g N m; slew vs closed "
-                "form %.3g\n",
-                name, worst_balance, scale, worst_slew);
+    std::printf(
+        "%s: inboard/outboard gravity torque %.3g of m g d3 = %.4g N m; slew vs closed "
+        "form %.3g\n",
+        name, worst_balance, scale, worst_slew);
   }
 }
 
@@ -202,8 +203,8 @@ TEST(DynProperties, GravityAndEnergiesByTwoMethods) {
       double U = 0.0;
       const Coordinates dU = test::gravity_gradient(m, q, g, &U);
       const Coordinates G = split(m, q, qd, base).G;
-      worst_G = std::max(worst_G, (G - dU).cwiseAbs().maxCoeff() /
-                                      (m.total_mass_kg() * 9.81 * 1.0));
+      worst_G =
+          std::max(worst_G, (G - dU).cwiseAbs().maxCoeff() / (m.total_mass_kg() * 9.81 * 1.0));
       const double U_dyn = potential_energy(m, q, g);
       worst_U = std::max(worst_U, std::abs(U_dyn - U) / (m.total_mass_kg() * 9.81 * 1.0));
       // T: the module's own recursion, 1/2 qd' M qd, and the oracle's Lagrangian without gravity.
@@ -269,77 +270,6 @@ TEST(DynProperties, ForwardDynamicsAndFreeAccelerationsInvertNewtonEuler) {
   EXPECT_LT(worst_free, 1e-10);
   std::printf("forward dynamics %.3g relative; free joints' residual force %.3g relative\n",
               worst_fd, worst_free);
-}
-
-// An unactuated, undamped arm on a fixed base keeps its energy: every coordinate free, RK4 at
-// 1 ms over 10 s. The drift is relative to the largest kinetic energy of the run (the energy in
-// play; the potential energy's zero is arbitrary).
-double energy_drift(const Multibody& arm, Coordinates q, Coordinates qd, double* relative_to_E,
-                    double h = 1e-3) {
-  Multibody m = arm;
-  for (int k = 0; k < m.coordinate_count; ++k) {
-    m.free[static_cast<std::size_t>(k)] = true;
-    m.free_damping_nms_rad[static_cast<std::size_t>(k)] = 0.0;
-  }
-  const BaseMotion level;
-  const int n = m.coordinate_count;
-  const auto prescribed = [&](double) {
-    return PrescribedMotion{Coordinates::Zero(n), Coordinates::Zero(n), Coordinates::Zero(n), level};
-  };
-  const auto energy = [&]() {
-    return kinetic_energy(m, q, qd) + potential_energy(m, q, level.gravity_m_s2);
-  };
-  const double E0 = energy();
-  double max_dE = 0.0, max_T = 0.0;
-  const int steps = static_cast<int>(std::lround(10.0 / h));
-  for (int step = 0; step < steps; ++step) {
-    rk4_free_step(m, step * h, h, q, qd, prescribed);
-    max_dE = std::max(max_dE, std::abs(energy() - E0));
-    max_T = std::max(max_T, kinetic_energy(m, q, qd));
-  }
-  *relative_to_E = max_dE / std::abs(E0);
-  return max_dE / max_T;
-}
-
-TEST(DynEnergy, UnactuatedArmsKeepTheirEnergy) {
-  {
-    Coordinates q(5), qd(5);
-    q << 0.0, 0.8, 0.5, 0.2, 0.0;
-    qd << 0.05, 0.1, -0.1, 0.3, 0.2;
-    double rel_E = 0.0;
-    const double drift = energy_drift(test::arm_model("olaf"), q, qd, &rel_E);
-    EXPECT_LT(drift, 1e-8);
-    std::printf("olaf: energy drift over 10 s %.3g of the kinetic energy (%.3g of |E|)\n", drift,
-                rel_E);
-  }
-  {
-    // The iiwa swinging about its hanging configuration (link 2 folded down).
-    const Multibody iiwa = test::arm_model("iiwa");
-    Coordinates q = Coordinates::Zero(7);
-    q[1] = 3.0;
-    const Coordinates qd = Coordinates::Constant(7, 0.3);
-    double rel_E = 0.0;
-    const double drift = energy_drift(iiwa, q, qd, &rel_E);
-    EXPECT_LT(drift, 1e-8);
-    std::printf("iiwa: energy drift over 10 s %.3g of the kinetic energy (%.3g of |E|)\n", drift,
-                rel_E);
-  }
-}
-
-// Falling from its home configuration the free iiwa tumbles chaotically and fast; RK4 at 1 ms then
-// drifts by about 4e-7 of its kinetic energy, and the drift is the integrator's: it shrinks as
-// h^4 (a missing or spurious force in the model would leave a drift that does not vanish).
-TEST(DynEnergy, TheDriftOfAFastTumbleIsTheIntegratorsOwn) {
-  const kin::SerialArmModel arm = kin::load_builtin_serial_arm("iiwa");
-  const Multibody iiwa = serial_multibody(arm);
-  const Coordinates qd = Coordinates::Constant(7, 0.3);
-  double rel_E = 0.0;
-  const double coarse = energy_drift(iiwa, arm.home, qd, &rel_E, 2e-3);
-  const double fine = energy_drift(iiwa, arm.home, qd, &rel_E, 1e-3);
-  EXPECT_GT(coarse / fine, 8.0);
-  EXPECT_LT(fine, 1e-6);
-  std::printf("iiwa tumbling from home: energy drift %.3g at 2 ms, %.3g at 1 ms (ratio %.1f; h^4: "
-              "16)\n", coarse, fine, coarse / fine);
 }
 
 }  // namespace

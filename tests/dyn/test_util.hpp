@@ -106,7 +106,8 @@ inline Multibody random_tree(core::Random& rng, int coordinates, int bodies) {
   for (int k = 0; k < coordinates; ++k) {
     bool moves = false;
     for (int i = 0; i < bodies; ++i) {
-      moves = moves || m.bodies[static_cast<std::size_t>(i)].coupling[static_cast<std::size_t>(k)] != 0.0;
+      moves = moves ||
+              m.bodies[static_cast<std::size_t>(i)].coupling[static_cast<std::size_t>(k)] != 0.0;
     }
     if (!moves) {
       const auto i = static_cast<std::size_t>(rng.integer(0, bodies - 1));

@@ -44,10 +44,12 @@ void expect_error(const std::string& text, int line, std::initializer_list<std::
 }
 
 const std::string kInboard =
-    "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}";
+    "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, "
+    "0, 0]}";
 
 // A bad value in the DCMA's inboard link (links[1]).
-void expect_inboard_error(const std::string& bad_entry, std::initializer_list<std::string> fragments) {
+void expect_inboard_error(const std::string& bad_entry,
+                          std::initializer_list<std::string> fragments) {
   const std::string dcma(builtin_arm_yaml("dcma"));
   const std::string text = replace(dcma, kInboard, bad_entry);
   expect_error(text, line_of(dcma, kInboard), fragments);
@@ -55,40 +57,50 @@ void expect_inboard_error(const std::string& bad_entry, std::initializer_list<st
 
 TEST(InertiaFile, BadBodiesNameFileLineAndKey) {
   expect_inboard_error(
-      "{name: inboard, mass_kg: -1, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
+      "{name: inboard, mass_kg: -1, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, "
+      "0]}",
       {"links[1]", "mass_kg", "-1"});
   expect_inboard_error(
-      "{name: inboard, mass_kg: .nan, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
+      "{name: inboard, mass_kg: .nan, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, "
+      "0, 0]}",
       {"links[1]", "mass_kg"});
   expect_inboard_error(
-      "{name: inboard, mass_kg: 14000, com_m: [nan, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
+      "{name: inboard, mass_kg: 14000, com_m: [nan, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, "
+      "0, 0]}",
       {"links[1]", "com_m"});
   expect_inboard_error(
-      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, .inf, 0, 0, 0]}",
+      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, .inf, 0, "
+      "0, 0]}",
       {"links[1]", "inertia_kgm2"});
   // Indefinite: ixy larger than the geometric mean of ixx and iyy.
   expect_inboard_error(
-      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 60000, 0, 0]}",
+      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, "
+      "60000, 0, 0]}",
       {"links[1]", "inertia_kgm2", "not positive definite"});
   // Positive definite but no rigid body: I1 + I2 < I3.
   expect_inboard_error(
-      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [100, 200, 1000, 0, 0, 0]}",
+      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [100, 200, 1000, 0, 0, "
+      "0]}",
       {"links[1]", "inertia_kgm2", "triangle inequality"});
   // An inertia without mass.
   expect_inboard_error(
-      "{name: inboard, mass_kg: 0, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
+      "{name: inboard, mass_kg: 0, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, "
+      "0]}",
       {"links[1]", "inertia_kgm2"});
   expect_inboard_error(
-      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
+      "{name: inboard, mass_kg: 14000, com_m: [5.0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, "
+      "0]}",
       {"links[1]", "com_m"});
   expect_inboard_error(
       "{name: inboard, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700]}",
       {"links[1]", "inertia_kgm2"});
   expect_inboard_error(
-      "{name: inboard, mass_kg: 14000, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
+      "{name: inboard, mass_kg: 14000, mass_kg: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, "
+      "116700, 116700, 0, 0, 0]}",
       {"mass_kg", "appears twice"});
   expect_inboard_error(
-      "{name: inboard, mass: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
+      "{name: inboard, mass: 14000, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, "
+      "0]}",
       {"links[1]", "mass"});
   expect_inboard_error(
       "{name: inboard, com_m: [5.0, 0, 0], inertia_kgm2: [2520, 116700, 116700, 0, 0, 0]}",
@@ -120,13 +132,15 @@ TEST(InertiaFile, BadListsAndMissingPartsNameFileLineAndKey) {
                line_of(dcma, "crank_length_m: 3.0"), {"crank_length_m"});
   const std::string rod = "  rod: {mass_kg: 1500,";
   expect_error(replace(dcma, rod, "  rods: {mass_kg: 1500,"), line_of(dcma, rod), {"rods"});
-  expect_error(replace(dcma, "  crank_length_m: 3.0\n", "  crank_length_m: 3.0\n  crank_length_m: 3.0\n"),
-               line_of(dcma, "crank_length_m: 3.0") + 1, {"crank_length_m", "appears twice"});
+  expect_error(
+      replace(dcma, "  crank_length_m: 3.0\n", "  crank_length_m: 3.0\n  crank_length_m: 3.0\n"),
+      line_of(dcma, "crank_length_m: 3.0") + 1, {"crank_length_m", "appears twice"});
   expect_error(replace(dcma, "style80_damping_nms_rad: 3140", "style80_damping_nms_rad: -1"),
                line_of(dcma, "style80_damping_nms_rad: 3140"), {"style80_damping_nms_rad"});
   // A serial arm: 6 links for 7 rows.
   const std::string iiwa(builtin_arm_yaml("iiwa"));
-  const std::string last = "  - {mass_kg: 0.3, com_m: [0, 0, 0.07], inertia_kgm2: [0.001, 0.001, 0.001, 0, 0, 0]}\n";
+  const std::string last =
+      "  - {mass_kg: 0.3, com_m: [0, 0, 0.07], inertia_kgm2: [0.001, 0.001, 0.001, 0, 0, 0]}\n";
   expect_error(replace(iiwa, last, ""), line_of(iiwa, "links:"), {"links", "7"});
   // A serial arm: a triangle-inequality violation in links[6].
   expect_error(replace(iiwa, "inertia_kgm2: [0.001, 0.001, 0.001, 0, 0, 0]",
@@ -158,7 +172,8 @@ TEST(InertiaFile, BuiltinArmsRoundTrip) {
     const LoadingArmInertia& in = *arm.inertia;
     ASSERT_EQ(doc["links"].size(), 5U);
     for (std::size_t j = 0; j < 5; ++j) {
-      expect_body(doc["links"][j], in.links[j], std::string(name) + " links[" + std::to_string(j) + "]");
+      expect_body(doc["links"][j], in.links[j],
+                  std::string(name) + " links[" + std::to_string(j) + "]");
     }
     expect_body(doc["counterweights"]["inboard"], in.inboard_counterweight, name);
     expect_body(doc["counterweights"]["outboard"], in.outboard_counterweight, name);

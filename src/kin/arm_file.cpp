@@ -109,10 +109,16 @@ void parse_links(const core::YamlMap& doc, int count, std::array<BodyInertia, kM
 
 // The inertial data of a loading arm: links, counterweights and parallelogram together.
 LoadingArmInertia parse_loading_arm_inertia(const core::YamlMap& doc) {
-  for (const char* k : {"links", "counterweights", "parallelogram"}) {
+  // Report a missing part at the line of one that is there.
+  const char* parts[3] = {"links", "counterweights", "parallelogram"};
+  const char* present = "style80_damping_nms_rad";
+  for (const char* k : parts) {
+    if (doc.has(k)) present = k;
+  }
+  for (const char* k : parts) {
     if (!doc.has(k)) {
-      doc.fail(k, "missing: the inertial data are links, counterweights and parallelogram "
-                  "together (docs/dyn.md)");
+      doc.fail(present, std::string(k) + " missing: the inertial data are links, counterweights "
+                        "and parallelogram together (docs/dyn.md)");
     }
   }
   LoadingArmInertia in;

@@ -121,8 +121,8 @@ TEST(InertiaFile, BadListsAndMissingPartsNameFileLineAndKey) {
   ASSERT_NE(pg_at, std::string::npos);
   ASSERT_NE(pg_end, std::string::npos);
   const std::string no_pg = dcma.substr(0, pg_at) + dcma.substr(pg_end);
-  // (the document's line: the first key's)
-  expect_error(no_pg, line_of(dcma, "type: loading_arm"), {"parallelogram", "missing"});
+  // (at the line of a part that is there)
+  expect_error(no_pg, line_of(dcma, "counterweights:"), {"parallelogram", "missing"});
   // A counterweight with a negative mass; a negative crank; a duplicate counterweight; an unknown
   // parallelogram key; a negative damping.
   const std::string cw_in = "inboard: {mass_kg: 36000,";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
 
@@ -20,9 +21,13 @@ constexpr double kCouplingTolerance_rad = 1e-15;
 // An elbow within this of stretched/folded (|cos| > 1 - eps) is reported singular.
 constexpr double kElbowSingularCos = 1e-12;
 
-template <typename... Args>
-void set_message(IkResult& result, const char* fmt, Args... args) noexcept {
-  std::snprintf(result.message.data(), result.message.size(), fmt, args...);
+// printf-style, checked by the compiler against its arguments.
+__attribute__((format(printf, 2, 3))) void set_message(IkResult& result, const char* fmt,
+                                                       ...) noexcept {
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(result.message.data(), result.message.size(), fmt, args);
+  va_end(args);
 }
 
 const Eigen::Vector3d kZ0(0.0, 0.0, 1.0);

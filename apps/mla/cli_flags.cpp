@@ -71,17 +71,25 @@ CLI::Option* add_number(CLI::App& app, const std::string& flag, std::optional<do
 
 CLI::Option* add_numbers(CLI::App& app, const std::string& flag, std::vector<double>& values,
                          Range range, const std::string& help) {
-  return add_checked(app, flag, help, "FLOAT,...",
-                     [&values, range](const std::string& f, const std::string& t) {
-                       values.clear();
-                       std::size_t begin = 0;
-                       for (;;) {
-                         const std::size_t comma = t.find(',', begin);
-                         values.push_back(checked_number(f, t.substr(begin, comma - begin), range));
-                         if (comma == std::string::npos) break;
-                         begin = comma + 1;
-                       }
-                     });
+  // Values separated by commas, by spaces, or both: --q 0 45 30, --q=0,45,30.
+  CLI::Option* o = app.add_option_function<std::vector<std::string>>(
+      flag,
+      [flag, &values, range](const std::vector<std::string>& texts) {
+        values.clear();
+        for (const std::string& t : texts) {
+          std::size_t begin = 0;
+          for (;;) {
+            const std::size_t comma = t.find(',', begin);
+            values.push_back(checked_number(flag, t.substr(begin, comma - begin), range));
+            if (comma == std::string::npos) break;
+            begin = comma + 1;
+          }
+        }
+      },
+      help);
+  o->type_name("FLOAT ...");
+  o->expected(1, 64);
+  return o;
 }
 
 CLI::Option* add_integer(CLI::App& app, const std::string& flag, int& value, int lo, int hi,

@@ -34,9 +34,9 @@ std::string known_list(const std::vector<std::string>& known) {
 
 }  // namespace
 
-std::string format_number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+std::string format_number(double value, int significant_digits) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.*g", significant_digits, value);
   return buffer;
 }
 

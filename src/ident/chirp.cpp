@@ -1,7 +1,7 @@
 #include "mla/ident/chirp.hpp"
+#include "mla/core/yaml_reader.hpp"  // format_number
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -11,12 +11,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxSamples = 1e8;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
+// Nine digits: samples a few microseconds apart stay distinct in the messages.
+std::string num(double v) { return core::format_number(v, 9); }
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);

@@ -1,23 +1,19 @@
 #include "mla/ident/frf.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "mla/ident/table.hpp"
 #include "mla/sea/spectral_analysis.hpp"
+#include "mla/core/yaml_reader.hpp"  // format_number
 
 namespace mla::ident {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
+// Nine digits: samples a few microseconds apart stay distinct in the messages.
+std::string num(double v) { return core::format_number(v, 9); }
 
 }  // namespace
 

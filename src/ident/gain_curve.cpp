@@ -1,9 +1,9 @@
 #include "mla/ident/gain_curve.hpp"
+#include "mla/core/yaml_reader.hpp"  // format_number
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace mla::ident {
@@ -12,12 +12,8 @@ namespace {
 constexpr double kLevelTolerance = 1e-9;  // two commands closer than this are the same level
 constexpr double kMaxSamples = 1e8;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
+// Nine digits: samples a few microseconds apart stay distinct in the messages.
+std::string num(double v) { return core::format_number(v, 9); }
 
 void require(bool ok, const std::string& field, double v, const std::string& range) {
   if (!ok) throw std::invalid_argument(field + " " + num(v) + " out of range " + range);

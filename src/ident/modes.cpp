@@ -1,4 +1,5 @@
 #include "mla/ident/modes.hpp"
+#include "mla/core/yaml_reader.hpp"  // format_number
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +9,8 @@
 namespace mla::ident {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
+// Nine digits: samples a few microseconds apart stay distinct in the messages.
+std::string num(double v) { return core::format_number(v, 9); }
 
 }  // namespace
 

@@ -1,9 +1,9 @@
 #include "mla/ident/step.hpp"
+#include "mla/core/yaml_reader.hpp"  // format_number
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,12 +11,8 @@
 namespace mla::ident {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
+// Nine digits: samples a few microseconds apart stay distinct in the messages.
+std::string num(double v) { return core::format_number(v, 9); }
 
 void check_fraction(const char* name, double v) {
   if (!(v > 0.0 && v <= 0.5))

@@ -79,7 +79,7 @@ class YamlMap {
   std::vector<std::string> known_;
 };
 
-// A number formatted for messages: up to 6 significant digits (1e+308, 0.03, -2.5).
-[[nodiscard]] std::string format_number(double value);
+// A number formatted for messages: up to 6 significant digits by default (1e+308, 0.03, -2.5).
+[[nodiscard]] std::string format_number(double value, int significant_digits = 6);
 
 }  // namespace mla::core

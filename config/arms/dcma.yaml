@@ -81,3 +81,44 @@ parallelogram:
   crank: {mass_kg: 1500, com_m: [-1.5, 0, 0], inertia_kgm2: [190, 1125, 1125, 0, 0, 0]}
   rod: {mass_kg: 1500, com_m: [5.0, 0, 0], inertia_kgm2: [60, 12500, 12500, 0, 0, 0]}
 style80_damping_nms_rad: 3140   # 2 % of critical damping of the swing
+# Hydraulic actuation of phi, alpha, beta and their controllers (docs/joint.md). The thesis
+# gives the pump (Sec. 1.4.2), the delays (Table 3.2: below 0.10 s), the bandwidths (Table
+# 3.3), the modes (Table 3.1), the controller period and derivative (Sec. 5.3.1) and the gains
+# (Table 5.4); the gain curves have the shape of Fig. 3.10 with chosen values; which mode of
+# Table 3.1 sits on which joint is chosen.
+hydraulics:
+  pump_flow_l_min: 100         # Sec. 1.4.2 (300 bar, 100 L/min pump)
+  supply_pressure_bar: 300     # Sec. 1.4.2
+  controller_period_s: 0.03    # Sec. 5.3.1 (T_e, PLC)
+  derivative_samples: 16       # Sec. 5.3.1 (N_d)
+  joints:
+    phi:
+      dead_zone: [-0.03, 0.02]     # chosen (Fig. 3.10: dead zone and offset)
+      gain_curve_deg_s: [[-1, -40], [-0.15, -8], [-0.06, -2.4], [0.06, 2.6], [0.15, 8.5], [1, 42]]  # chosen
+      valve_order: 1               # chosen (no oscillation of the full-scale cylinders, Fig. 3.9)
+      bandwidth_hz: 0.25           # Table 3.3
+      delay_s: 0.08                # chosen (Table 3.2: below 0.10 s)
+      cylinder: {bore_m: 0.08, rod_m: 0.045, lever_m: 0.4}    # chosen
+      mode: {frequency_hz: 0.37, damping_ratio: 0.02}         # Table 3.1; damping chosen
+      encoder: {resolution_deg: 0.01, noise_deg: 0.005}       # chosen
+      gains: {kp: 1.25, ki: 0.0, kd: 0.0, kv: 1.0, ka: 0.0, kq: 0.0}  # Table 5.4
+    alpha:
+      dead_zone: [-0.02, 0.035]    # chosen
+      gain_curve_deg_s: [[-1, -45], [-0.15, -9.5], [-0.07, -3.2], [0.07, 2.6], [0.15, 9], [1, 46]]  # chosen
+      valve_order: 1               # chosen
+      bandwidth_hz: 0.54           # Table 3.3
+      delay_s: 0.08                # chosen (Table 3.2: below 0.10 s)
+      cylinder: {bore_m: 0.08, rod_m: 0.045, lever_m: 0.4}    # chosen
+      mode: {frequency_hz: 0.56, damping_ratio: 0.02}         # Table 3.1; damping chosen
+      encoder: {resolution_deg: 0.01, noise_deg: 0.005}       # chosen
+      gains: {kp: 1.8, ki: 0.0, kd: 0.0, kv: 1.0, ka: 0.0, kq: 0.0}  # Table 5.4
+    beta:
+      dead_zone: [-0.025, 0.025]   # chosen
+      gain_curve_deg_s: [[-1, -60], [-0.15, -12], [-0.06, -3.8], [0.06, 4], [0.15, 12.5], [1, 62]]  # chosen
+      valve_order: 1               # chosen
+      bandwidth_hz: 0.25           # Table 3.3
+      delay_s: 0.08                # chosen (Table 3.2: below 0.10 s)
+      cylinder: {bore_m: 0.08, rod_m: 0.045, lever_m: 0.4}    # chosen
+      mode: {frequency_hz: 3.69, damping_ratio: 0.02}         # Table 3.1; damping chosen
+      encoder: {resolution_deg: 0.01, noise_deg: 0.005}       # chosen
+      gains: {kp: 4.4, ki: 0.0, kd: 0.0, kv: 1.0, ka: 0.0, kq: 0.0}  # Table 5.4

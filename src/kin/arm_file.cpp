@@ -132,6 +132,133 @@ LoadingArmInertia parse_loading_arm_inertia(const core::YamlMap& doc) {
   return in;
 }
 
+// One joint's entry of `hydraulics.joints` (docs/joint.md).
+HydraulicJointSpec parse_hydraulic_joint(const core::YamlMap& joints, const std::string& key) {
+  const core::YamlMap j = joints.map(
+      key, {"dead_zone", "gain_curve_deg_s", "valve_order", "bandwidth_hz", "damping_ratio",
+            "delay_s", "cylinder", "mode", "encoder", "gains"});
+  HydraulicJointSpec h;
+  const auto [dz_lo, dz_hi] = range_pair(j, "dead_zone", -1e9, 1e9, true);
+  if (!(dz_lo > -1.0 && dz_hi < 1.0)) {
+    j.fail("dead_zone", "[" + core::format_number(dz_lo) + ", " + core::format_number(dz_hi) +
+                            "] is wider than the valve's range (-1, 1)");
+  }
+  h.dead_zone_low = dz_lo;
+  h.dead_zone_high = dz_hi;
+  // The curve: [u, velocity] points, u increasing from -1 to 1, the velocity strictly
+  // increasing, negative below the dead zone and positive above it.
+  if (!j.has("gain_curve_deg_s")) j.fail("gain_curve_deg_s", "missing (expected [[u, deg/s], ...])");
+  const YAML::Node curve = j.node("gain_curve_deg_s");
+  const std::string ckey = j.full("gain_curve_deg_s");
+  if (!curve.IsSequence() || curve.size() < 2 || curve.size() > 2 * kMaxGainCurvePoints) {
+    j.fail("gain_curve_deg_s", "expected 2 to " + std::to_string(2 * kMaxGainCurvePoints) +
+                                   " points [u, velocity_deg_s]");
+  }
+  double prev_u = -2.0, prev_w = -1e300;
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    const std::string pk = ckey + "[" + std::to_string(i) + "]";
+    const YAML::Node pt = curve[i];
+    if (!pt.IsSequence() || pt.size() != 2 || !pt[0].IsScalar() || !pt[1].IsScalar()) {
+      j.fail_at(pt, pk, "expected [u, velocity_deg_s]");
+    }
+    double v[2];
+    for (int c = 0; c < 2; ++c) {
+      const auto x = core::parse_double(pt[c].Scalar());
+      if (!x || !std::isfinite(*x) || std::abs(*x) > kMaxVelocityDegS) {
+        j.fail_at(pt[c], pk, "expected a finite number (|value| <= 1e4), got '" +
+                                 core::printable(pt[c].Scalar()) + "'");
+      }
+      v[c] = *x;
+    }
+    const double u = v[0], w = v[1] * kDeg;
+    if (u < -1.0 || u > 1.0) {
+      j.fail_at(pt, pk, "u " + core::format_number(u) + " outside the valve's range [-1, 1]");
+    }
+    if (!(u > prev_u) || !(w > prev_w)) {
+      j.fail_at(pt, pk, "the gain curve is not monotonic: [" + core::format_number(u) + ", " +
+                            core::format_number(v[1]) + "] after [" + core::format_number(prev_u) +
+                            ", " + core::format_number(prev_w / kDeg) +
+                            "] (u and the velocity must both increase)");
+    }
+    const bool below = u < dz_lo, above = u > dz_hi;
+    if (!below && !above) {
+      j.fail_at(pt, pk, "u " + core::format_number(u) + " lies in the dead zone [" +
+                            core::format_number(dz_lo) + ", " + core::format_number(dz_hi) + "]");
+    }
+    if ((below && !(w < 0.0)) || (above && !(w > 0.0))) {
+      j.fail_at(pt, pk, "the velocity " + core::format_number(v[1]) +
+                            " deg/s has the wrong sign for u " + core::format_number(u) +
+                            " (negative below the dead zone, positive above)");
+    }
+    if (below) {
+      if (h.negative_count == kMaxGainCurvePoints) j.fail_at(pt, pk, "more than 16 points below the dead zone");
+      h.negative_u[h.negative_count] = u;
+      h.negative_w[h.negative_count++] = w;
+    } else {
+      if (h.positive_count == kMaxGainCurvePoints) j.fail_at(pt, pk, "more than 16 points above the dead zone");
+      h.positive_u[h.positive_count] = u;
+      h.positive_w[h.positive_count++] = w;
+    }
+    prev_u = u;
+    prev_w = w;
+  }
+  if (h.negative_count == 0 || h.negative_u[0] != -1.0 || h.positive_count == 0 ||
+      h.positive_u[h.positive_count - 1] != 1.0) {
+    j.fail("gain_curve_deg_s", "the curve must span the valve's range: its first point at "
+                               "u = -1 and its last at u = 1, with points on both sides of the "
+                               "dead zone");
+  }
+  h.valve_order = static_cast<int>(j.integer("valve_order", 1, 2));
+  h.bandwidth_hz = j.number("bandwidth_hz", 1e-3, 100.0);
+  if (h.valve_order == 2) {
+    h.damping_ratio = j.number("damping_ratio", 0.05, 5.0);
+  } else if (j.has("damping_ratio")) {
+    j.fail("damping_ratio", "a first-order valve (valve_order: 1) has no damping ratio");
+  }
+  h.delay_s = j.number("delay_s", 0.0, 2.0);
+  const core::YamlMap cyl = j.map("cylinder", {"bore_m", "rod_m", "lever_m"});
+  h.bore_m = cyl.number("bore_m", 1e-3, 10.0);
+  h.rod_m = cyl.number("rod_m", 0.0, 10.0);
+  if (!(h.rod_m < h.bore_m)) {
+    cyl.fail("rod_m", core::format_number(h.rod_m) + " m is not smaller than the bore " +
+                          core::format_number(h.bore_m) + " m");
+  }
+  h.lever_m = cyl.number("lever_m", 1e-3, kMaxLengthM);
+  const core::YamlMap mode = j.map("mode", {"frequency_hz", "damping_ratio"});
+  h.mode_hz = mode.number("frequency_hz", 1e-3, 1000.0);
+  h.mode_damping_ratio = mode.number("damping_ratio", 1e-4, 1.0);
+  const core::YamlMap enc = j.map("encoder", {"resolution_deg", "noise_deg"});
+  h.encoder_resolution_rad = enc.number("resolution_deg", 0.0, 10.0) * kDeg;
+  h.encoder_noise_rad = enc.number("noise_deg", 0.0, 10.0) * kDeg;
+  const core::YamlMap g = j.map("gains", {"kp", "ki", "kd", "kv", "ka", "kq"});
+  h.kp = g.number("kp", 0.0, 1e3);
+  h.ki = g.number("ki", 0.0, 1e3);
+  h.kd = g.number("kd", 0.0, 1e3);
+  h.kv = g.number("kv", 0.0, 1e3);
+  h.ka = g.number("ka", 0.0, 1e3);
+  h.kq = g.number("kq", 0.0, 1e3);
+  return h;
+}
+
+// The `hydraulics:` section (docs/joint.md).
+ArmHydraulics parse_hydraulics(const core::YamlMap& doc) {
+  const core::YamlMap hy =
+      doc.map("hydraulics", {"pump_flow_l_min", "supply_pressure_bar", "controller_period_s",
+                             "derivative_samples", "joints"});
+  ArmHydraulics a;
+  a.pump_flow_m3_s = hy.number("pump_flow_l_min", 1e-3, 1e5) * 1e-3 / 60.0;
+  a.supply_pressure_pa = hy.number("supply_pressure_bar", 1.0, 1e4) * 1e5;
+  a.controller_period_s = hy.number("controller_period_s", 1e-3, 1.0);
+  a.derivative_samples = static_cast<int>(hy.integer("derivative_samples", 3, 256));
+  const core::YamlMap js = hy.map("joints", {"phi", "alpha", "beta"});
+  static const char* kJoints[kHydraulicJoints] = {"phi", "alpha", "beta"};
+  for (int i = 0; i < kHydraulicJoints; ++i) {
+    if (!js.has(kJoints[i])) js.fail(kJoints[i], "missing (the joints phi, alpha and beta)");
+    a.joints[static_cast<std::size_t>(i)] = parse_hydraulic_joint(js, kJoints[i]);
+  }
+  return a;
+}
+
 // The document's `type` (loading_arm or serial), read before the rest of the keys.
 std::string file_type(const YAML::Node& doc, const std::string& source) {
   if (!doc.IsMap()) {
@@ -160,7 +287,7 @@ ArmModel parse_loading_arm(std::string_view yaml_text, const std::string& source
                           {"type", "name", "description", "scale", "geometry", "joints",
                            "alpha_minus_beta_range_deg", "parking_deg", "tolerance",
                            "flanging_area", "links", "counterweights", "parallelogram",
-                           "style80_damping_nms_rad"});
+                           "style80_damping_nms_rad", "hydraulics"});
   ArmModel m;
   m.source = source;
   m.name = doc.text("name");
@@ -239,6 +366,7 @@ ArmModel parse_loading_arm(std::string_view yaml_text, const std::string& source
       doc.has("style80_damping_nms_rad")) {
     m.inertia = parse_loading_arm_inertia(doc);
   }
+  if (doc.has("hydraulics")) m.hydraulics = parse_hydraulics(doc);
   try {
     m.validate();
   } catch (const std::invalid_argument& e) {

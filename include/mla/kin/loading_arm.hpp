@@ -21,6 +21,7 @@
 #include <string>
 
 #include "mla/kin/dh.hpp"
+#include "mla/kin/hydraulics.hpp"
 #include "mla/kin/inertia.hpp"
 
 namespace mla::kin {
@@ -133,6 +134,9 @@ struct ArmModel {
   // The bodies' masses and inertias (links, counterweights, parallelogram), when the arm file
   // gives them: what mla::dyn needs.
   std::optional<LoadingArmInertia> inertia;
+  // The hydraulic actuation of phi, alpha, beta and their controllers, when the arm file gives
+  // it (`hydraulics:`): what mla::joint needs.
+  std::optional<ArmHydraulics> hydraulics;
 
   // Throws std::invalid_argument naming the field and the violated constraint.
   void validate() const;

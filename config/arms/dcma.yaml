@@ -98,7 +98,7 @@ hydraulics:
       valve_order: 1               # chosen (no oscillation of the full-scale cylinders, Fig. 3.9)
       bandwidth_hz: 0.25           # Table 3.3
       delay_s: 0.08                # chosen (Table 3.2: below 0.10 s)
-      cylinder: {bore_m: 0.08, rod_m: 0.045, lever_m: 0.4}    # chosen
+      cylinder: {bore_m: 0.125, rod_m: 0.07, lever_m: 0.6}   # chosen
       mode: {frequency_hz: 0.37, damping_ratio: 0.02}         # Table 3.1; damping chosen
       encoder: {resolution_deg: 0.01, noise_deg: 0.005}       # chosen
       gains: {kp: 1.25, ki: 0.0, kd: 0.0, kv: 1.0, ka: 0.0, kq: 0.0}  # Table 5.4
@@ -108,7 +108,7 @@ hydraulics:
       valve_order: 1               # chosen
       bandwidth_hz: 0.54           # Table 3.3
       delay_s: 0.08                # chosen (Table 3.2: below 0.10 s)
-      cylinder: {bore_m: 0.08, rod_m: 0.045, lever_m: 0.4}    # chosen
+      cylinder: {bore_m: 0.125, rod_m: 0.07, lever_m: 0.6}   # chosen
       mode: {frequency_hz: 0.56, damping_ratio: 0.02}         # Table 3.1; damping chosen
       encoder: {resolution_deg: 0.01, noise_deg: 0.005}       # chosen
       gains: {kp: 1.8, ki: 0.0, kd: 0.0, kv: 1.0, ka: 0.0, kq: 0.0}  # Table 5.4
@@ -118,7 +118,7 @@ hydraulics:
       valve_order: 1               # chosen
       bandwidth_hz: 0.25           # Table 3.3
       delay_s: 0.08                # chosen (Table 3.2: below 0.10 s)
-      cylinder: {bore_m: 0.08, rod_m: 0.045, lever_m: 0.4}    # chosen
+      cylinder: {bore_m: 0.125, rod_m: 0.07, lever_m: 0.6}   # chosen
       mode: {frequency_hz: 3.69, damping_ratio: 0.02}         # Table 3.1; damping chosen
       encoder: {resolution_deg: 0.01, noise_deg: 0.005}       # chosen
       gains: {kp: 4.4, ki: 0.0, kd: 0.0, kv: 1.0, ka: 0.0, kq: 0.0}  # Table 5.4

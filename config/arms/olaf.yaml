@@ -94,9 +94,9 @@ hydraulics:
     phi:
       dead_zone: [-0.014, 0.010]   # chosen (Fig. 3.10: dead zone and offset)
       gain_curve_deg_s: [[-1, -45], [-0.15, -13], [-0.05, -3.8], [0.05, 4.2], [0.15, 14], [1, 48]]  # chosen
-      valve_order: 2               # chosen (the scaled model's cylinders oscillate, Fig. 3.9)
+      valve_order: 1               # chosen (a second order with the oscillation of Fig. 3.9 makes
+                                   # the loop of Table 5.4's gains unstable)
       bandwidth_hz: 0.56           # Table 3.3
-      damping_ratio: 0.5           # chosen
       delay_s: 0.18                # Table 3.2
       cylinder: {bore_m: 0.04, rod_m: 0.022, lever_m: 0.25}   # chosen
       mode: {frequency_hz: 2.0, damping_ratio: 0.02}          # Table 3.1; damping chosen
@@ -105,9 +105,8 @@ hydraulics:
     alpha:
       dead_zone: [-0.008, 0.016]   # chosen
       gain_curve_deg_s: [[-1, -30], [-0.15, -8.5], [-0.05, -2.5], [0.05, 2.2], [0.15, 8.0], [1, 28]]  # chosen
-      valve_order: 2               # chosen
+      valve_order: 1               # chosen
       bandwidth_hz: 0.56           # Table 3.3
-      damping_ratio: 0.5           # chosen
       delay_s: 0.15                # Table 3.2
       cylinder: {bore_m: 0.04, rod_m: 0.022, lever_m: 0.25}   # chosen
       mode: {frequency_hz: 2.56, damping_ratio: 0.02}         # Table 3.1; damping chosen
@@ -116,9 +115,8 @@ hydraulics:
     beta:
       dead_zone: [-0.012, 0.008]   # chosen
       gain_curve_deg_s: [[-1, -48], [-0.15, -14], [-0.05, -4.0], [0.05, 4.4], [0.15, 15], [1, 50]]  # chosen
-      valve_order: 2               # chosen
+      valve_order: 1               # chosen
       bandwidth_hz: 1.85           # Table 3.3
-      damping_ratio: 0.5           # chosen
       delay_s: 0.15                # Table 3.2
       cylinder: {bore_m: 0.04, rod_m: 0.022, lever_m: 0.25}   # chosen
       mode: {frequency_hz: 5.31, damping_ratio: 0.02}         # Table 3.1; damping chosen

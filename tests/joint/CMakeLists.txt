@@ -5,3 +5,8 @@ foreach(unit hydraulics_file plant controller experiments)
                LIBS mla::joint mla::ident mla::dyn mla::kin mla::core LABEL joint TIMEOUT 300)
   target_include_directories(joint_${unit}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endforeach()
+if(TARGET mla::sim)
+  mla_add_test(NAME joint_tracking_test SOURCES tracking_test.cpp
+               LIBS mla::sim mla::joint mla::kin mla::core LABEL joint TIMEOUT 300)
+  target_include_directories(joint_tracking_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endif()

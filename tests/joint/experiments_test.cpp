@@ -80,6 +80,7 @@ TEST(JointExperiments, BadOptionsAreRefused) {
   // A delay shorter than the valve's own lag is refused, naming the key.
   kin::ArmHydraulics h = *arm.hydraulics;
   h.joints[2].delay_s = 0.01;
+  h.joints[2].bandwidth_hz = 0.05;  // a 2 % lag of 0.064 s
   try {
     joint::Plant p(h, 1, "arm.yaml");
     FAIL();

@@ -47,10 +47,11 @@ TEST(Plant, FirstOrderStepIsTheDelayedExponential) {
 }
 
 TEST(Plant, SecondOrderStepIsTheDelayedUnderdampedResponse) {
-  const kin::ArmHydraulics h = noise_free(hydraulics_of("olaf"));
+  kin::ArmHydraulics h = noise_free(hydraulics_of("olaf"));
+  h.joints[1].valve_order = 2;  // the shipped arms' valves are first order
+  h.joints[1].damping_ratio = 0.5;
   joint::Plant plant(h, 1, "olaf");
   const joint::JointPlantParameters& p = plant.parameters(1);
-  ASSERT_EQ(p.spec.valve_order, 2);
   const double K = p.spec.steady_velocity(-0.1);
   const double T = static_cast<double>(p.delay_steps) * kPlantStepS;
   const double z = p.spec.damping_ratio, wn = p.omega_n_rad_s, wd = wn * std::sqrt(1 - z * z);

@@ -1,0 +1,57 @@
+// The hydraulic joints in the loop (thesis Fig. 5.21: joint controller + plant): phi, alpha and
+// beta are mla::joint's plant driven by the controllers of Sec. 5.3.1 (Table 5.4 gains from
+// the arm file, K^-1 identified on the plant by the thesis' sweep when built); their loads
+// come from the arm's dynamics (mla::dyn) on a level, still deck, without the joints' own
+// accelerations (their inertia is in the valve dynamics, whose bandwidth Table 3.3 measured on
+// the arm): gravity and the velocity terms. The swivel gamma has no
+// hydraulic data in the thesis (Sec. 3.2 leaves joint 5 aside) and follows its reference.
+// step() returns what the sensors give: the encoder angles, the velocity of the controllers'
+// parabola fit, and the plant's acceleration; it also records the tracking error q - q_ref of
+// the true angles. reset() and step() are allocation-free and noexcept.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "mla/joint/controller.hpp"
+#include "mla/joint/load.hpp"
+#include "mla/joint/plant.hpp"
+#include "mla/sim/joint_model.hpp"
+
+namespace mla::sim {
+
+class HydraulicJoints final : public JointModel {
+ public:
+  // The arm must carry `hydraulics:` and inertial data; controller_period_s is T_e, a whole
+  // number of plant steps. Throws std::invalid_argument naming the arm file otherwise.
+  HydraulicJoints(const kin::ArmModel& arm, double controller_period_s, std::uint64_t seed);
+
+  void reset(const std::array<otg::State, kArmActuatedJoints>& state) noexcept override;
+  [[nodiscard]] std::array<otg::Sample, kArmActuatedJoints> step(
+      const std::array<otg::Sample, kArmActuatedJoints>& reference,
+      double dt_s) noexcept override;
+
+  // max |q - q_ref| of joint j (phi, alpha, beta) since reset() [rad], true angles.
+  [[nodiscard]] double tracking_error_max_rad(int j) const noexcept {
+    return error_max_[static_cast<std::size_t>(j)];
+  }
+  [[nodiscard]] double tracking_error_max_rad() const noexcept;
+  // Periods whose dt_s was not the controller period (the plant then steps dt_s anyway).
+  [[nodiscard]] long period_mismatches() const noexcept { return mismatches_; }
+  [[nodiscard]] const joint::Plant& plant() const noexcept { return plant_; }
+  [[nodiscard]] const joint::JointController& controller(int j) const noexcept {
+    return controllers_[static_cast<std::size_t>(j)];
+  }
+
+ private:
+  double te_;
+  joint::Plant plant_;
+  joint::ArmLoad load_;
+  std::array<joint::JointController, joint::kJoints> controllers_;
+  joint::JointArray measured_{};
+  std::array<double, joint::kJoints> error_max_{};
+  long mismatches_ = 0;
+};
+
+}  // namespace mla::sim

@@ -9,3 +9,7 @@ foreach(module IN LISTS MLA_MODULES)
                           benchmark::benchmark_main)
   endif()
 endforeach()
+# The joint benchmark drives the closed loop of sim::HydraulicJoints too.
+if(TARGET joint_bench AND TARGET mla::sim)
+  target_link_libraries(joint_bench PRIVATE mla::sim)
+endif()

@@ -32,6 +32,8 @@ declare -A flags=(
   ["ident gain-curve"]="--degree --settle-fraction --still-threshold"
   ["ident chirp"]="--fs --amplitude --f0 --f1 --resolution --averages --overlap"
   ["ident modes"]="--min-coherence --min-bins --max-modes"
+  ["joint bode"]="--seed --frequencies --f-min --f-max"
+  ["joint step"]="--u --duration"
 )
 checked=0
 for sub in "${!flags[@]}"; do

@@ -35,6 +35,7 @@ std::string error_of(const std::string& text) {
 
 int line_of(const std::string& text, const std::string& needle) {
   const auto at = text.find(needle);
+  if (at == std::string::npos) return -1;
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
 }
 
@@ -96,7 +97,7 @@ TEST(HydraulicsFile, BadValuesNameFileLineKeyAndValue) {
       {"[-0.05, -3.8]", "[0.0, -3.8]", "gain_curve_deg_s[2]", "dead zone"},
       {"pump_flow_l_min: 10", "pump_flow_l_min: -10", "hydraulics.pump_flow_l_min", "-10"},
       {"rod_m: 0.022", "rod_m: 0.05", "hydraulics.joints.phi.cylinder.rod_m", "0.05"},
-      {"valve_order: 2", "valve_order: 3", "hydraulics.joints.phi.valve_order", "3"},
+      {"valve_order: 1", "valve_order: 3", "hydraulics.joints.phi.valve_order", "3"},
       {"kp: 2.3", "kq_typo: 2.3", "kq_typo", "kq_typo"},
   };
   for (const Case& c : cases) {

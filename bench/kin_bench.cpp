@@ -1,4 +1,4 @@
-// Kinematics benchmarks (issue 4): loading-arm FK, IK (level and tilted FLNG), Jacobians, and the
+// Kinematics benchmarks: loading-arm FK, IK (level and tilted FLNG), Jacobians, and the
 // iiwa FK, Jacobian and Jacobian-transpose IK. Run: build-kin/bench/kin_bench
 #include <benchmark/benchmark.h>
 

@@ -40,7 +40,7 @@ void BM_PlanSolveH10(benchmark::State& state) {
 BENCHMARK(BM_PlanSolveH10)->Unit(benchmark::kMicrosecond);
 
 // The distribution of the solve times over a 30 min pursuit of a DCMA joint (median, p99, max as
-// counters, in microseconds): the bound is on the 99th percentile.
+// counters, in microseconds): the bound is on the 99th percentile.
 void BM_PlanSolveH10Percentiles(benchmark::State& state) {
   using namespace mla;
   plan::PlannerOptions options;

@@ -1,4 +1,4 @@
-// Benchmarks of the prediction path (issue 5): one evaluation of the six-dimension network
+// Benchmarks of the prediction path: one evaluation of the six-dimension network
 // (600 -> 10 -> 6, eq. 5.13) <= 1 us; a full 5-step closed-loop prediction <= 5 us.
 // Weights are random: the cost does not depend on their values.
 #include <benchmark/benchmark.h>

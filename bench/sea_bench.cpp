@@ -1,7 +1,7 @@
 // Benchmarks of the sea module (docs/sea.md "Measured").
 //   BM_Synthesize3h: a 3 h record at 0.02 s (540,000 samples) of both vessels (12 motion
 //     channels with first and second derivatives, eta) plus the exact relative pose 0_P_m with
-//     its derivatives; the budget is 0.5 s. Arg 0: parametric vessels, 1: also r_P_0 and
+//     its derivatives; the budget is 0.5 s. Arg 0: parametric vessels, 1: also r_P_0 and
 //     r_P_m; BM_Synthesize3hWamit: the WAMIT vessels (when MLA_DATA_DIR points at the data).
 //   BM_StreamingSample: one real-time sample (400 components).
 #include <benchmark/benchmark.h>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Contract test of `mla kin` (issue 4): bash kin_cli_test.sh MLA_BINARY WORK_DIR
+# Contract test of `mla kin`: bash kin_cli_test.sh MLA_BINARY WORK_DIR
 # Checks the JSON schema, FK against a closed form, fk|ik round trips (loading arms and iiwa),
 # the error contract ({"error": ...}, status 1), --arm-file, and the figures.
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Contract test of `mla predict` (issue 5, docs/predict.md): bash predict_cli_test.sh MLA WORK_DIR
+# Contract test of `mla predict` (docs/predict.md): bash predict_cli_test.sh MLA WORK_DIR
 # Data: a CSV in the format of `mla sea` (extra columns, then rel_x .. rel_yaw) made here from
 # sums of sinusoids, so the checks have closed forms: a direct linear predictor with enough
 # inputs predicts a sum of 3 sinusoids exactly; persistence has MSE sum_i A_i^2 (1 - cos w_i h).

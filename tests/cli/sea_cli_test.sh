@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Contract test of `mla sea` (issue 3): bash sea_cli_test.sh MLA_BINARY WORK_DIR
+# Contract test of `mla sea`: bash sea_cli_test.sh MLA_BINARY WORK_DIR
 # Checks the CSV columns and units, reproducibility by seed, overrides, the 1/4-scale scene
 # (Froude similarity of the same seed), the spectrum job's files, the help text's direction
 # convention, the error contract, and (when the shared data are present) --vessel-model wamit.

@@ -216,7 +216,7 @@ TEST(SynchronizedProperty, EveryStartGivesOneCommonDuration) {
   EXPECT_EQ(tally.failures, 0);
 }
 
-// The reproducers, as regression tests.
+// Reported reproducers, as regression tests.
 TEST(TimeOptimalProperty, AccelerationCarryingBeyondVmaxReachesTheTarget) {
   // v = 0 with a = 2 m/s^2 and v_max = 0.25 m/s: the thesis' recovery alone (jerk -j_max until
   // v = v_max) arrives at -1.84 m/s^2, whose natural velocity -1.09 m/s is beyond -v_max.

@@ -123,7 +123,7 @@ namespace mla::sim {
 namespace {
 
 // A sea the OLAF can follow: Hs 0.15 m full scale, Froude-scaled to 1/4, where every joint
-// target stays within the joint limits (target demand <= 1). There the targets hold:
+// target stays within the joint limits (target demand <= 1). There the targets hold:
 // <= 5 mm with the perfect future, <= 10 mm with the predicted reference (ridge predictor trained
 // on an independent record of the same sea); persistence (the prediction skill reference) and
 // reactive tracking do much worse.
@@ -167,7 +167,7 @@ TEST(Pursuit, PredictedReferenceAgainstOracle) {
 
 // The thesis' reference sea, Froude-scaled for the OLAF, asks the joints for far more than
 // Table 5.5 allows (the inboard joint's target needs several times its jerk limit), so no
-// planner can meet the 5 mm there; what predictive planning must still do is never
+// planner can meet 5 mm there; what predictive planning must still do is never
 // be worse than reactive tracking (no limit cycle: the OLAF horizon of 8 periods).
 TEST(Pursuit, ReferenceSeaExceedsTheOlafLimitsAndPlanningStillHelps) {
   PursuitScenario s = builtin_pursuit_scenario("olaf-reference-sea");

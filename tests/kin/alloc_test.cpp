@@ -1,25 +1,9 @@
 // The hot-path functions allocate nothing: a counting global operator new watches them.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "../alloc_counter.hpp"
 #include "mla/kin/arm_file.hpp"
 #include "test_util.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mla::kin {
 namespace {
@@ -33,8 +17,7 @@ TEST(Allocation, HotPathAllocatesNothing) {
   opt.max_iterations = 200;
   DhVector q = iiwa.home;
   double sink = 0;
-  g_allocations = 0;
-  g_counting = true;
+  const mla::test::AllocationScope allocations;
   for (int n = 0; n < 100; ++n) {
     const Eigen::Isometry3d X = forward_kinematics(arm, r, att);
     const IkResult ik = inverse_kinematics(arm, X, att);
@@ -47,8 +30,7 @@ TEST(Allocation, HotPathAllocatesNothing) {
     sink += jr.position_residual_m;
     sink += target_in_front_of_manifold(X, 1.5).translation().y();
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations.count(), 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 

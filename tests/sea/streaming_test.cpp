@@ -2,25 +2,11 @@
 // composition and the linear theory, derivatives, reproducibility.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <iostream>
-#include <new>
 
+#include "../alloc_counter.hpp"
 #include "mla/sea/synthesis.hpp"
 #include "test_support.hpp"
-
-// Count global allocations (to prove that sample() does not allocate).
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mla::sea {
 namespace {
@@ -29,10 +15,10 @@ TEST(StreamingMotionGenerator, SampleDoesNotAllocate) {
   const Scene s = reference_scene();
   const StreamingMotionGenerator g(s, {}, 3);
   static_assert(noexcept(g.sample(0.0)));
-  const long before = g_allocations.load();
   double acc = 0.0;
+  const mla::test::AllocationScope allocations;
   for (int i = 0; i < 1000; ++i) acc += g.sample(0.03 * i).relative.pose.z;
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocations.count(), 0);
   EXPECT_TRUE(std::isfinite(acc));
 }
 

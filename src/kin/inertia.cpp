@@ -65,6 +65,11 @@ void LoadingArmInertia::validate() const {
     throw std::invalid_argument("parallelogram.crank_length_m = " + num(crank_length_m) +
                                 ": expected > 0 m");
   }
+  // The free Style 80 must have an inertia to swing with (its forward dynamics divides by it).
+  if (!(links[3].mass_kg + links[4].mass_kg > 0.0)) {
+    throw std::invalid_argument("links[3], links[4]: the Style 80 and the coupler have no mass: "
+                                "the free pendulum needs one");
+  }
   if (!std::isfinite(style80_damping_nms_rad) || style80_damping_nms_rad < 0.0) {
     throw std::invalid_argument("style80_damping_nms_rad = " + num(style80_damping_nms_rad) +
                                 ": expected >= 0");

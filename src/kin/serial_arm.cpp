@@ -11,9 +11,12 @@ void SerialArmModel::validate() const {
   if (name.empty()) throw std::invalid_argument("name: must not be empty");
   chain.validate();
   if (links) {
+    double mass = 0.0;
     for (int i = 0; i < chain.joint_count; ++i) {
       (*links)[static_cast<std::size_t>(i)].validate("links[" + std::to_string(i) + "]");
+      mass += (*links)[static_cast<std::size_t>(i)].mass_kg;
     }
+    if (!(mass > 0.0)) throw std::invalid_argument("links: the bodies have no mass");
   }
   for (int i = 0; i < chain.joint_count; ++i) {
     const JointSpec& j = joints[static_cast<std::size_t>(i)];

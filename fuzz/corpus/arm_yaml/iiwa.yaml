@@ -22,3 +22,15 @@ joints:  # ranges and velocities: KUKA data sheet (DESIGN.md 6); accelerations a
   - {name: a6, range_deg: [-120, 120], velocity_max_deg_s: 135, acceleration_max_deg_s2: 300, jerk_max_deg_s3: 3000}
   - {name: a7, range_deg: [-175, 175], velocity_max_deg_s: 135, acceleration_max_deg_s2: 300, jerk_max_deg_s3: 3000}
 home_deg: [0, 30, 0, -60, 0, 60, 0]   # initial configuration of the IK when none is given (chosen)
+# Inertial data (docs/dyn.md), chosen: KUKA publishes none. The masses and principal moments are
+# those of the community description of the LBR iiwa 14 R820 (ROS-Industrial URDF), placed in the
+# frames of this DH model along each link's segment. Each body in its frame R_j: mass_kg, com_m
+# [x, y, z], inertia_kgm2 [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass.
+links:
+  - {mass_kg: 4.0, com_m: [0, 0.03, -0.08], inertia_kgm2: [0.1, 0.09, 0.02, 0, 0, 0]}
+  - {mass_kg: 4.0, com_m: [0, -0.07, 0.03], inertia_kgm2: [0.05, 0.018, 0.044, 0, 0, 0]}
+  - {mass_kg: 3.0, com_m: [0, 0.03, -0.13], inertia_kgm2: [0.08, 0.075, 0.01, 0, 0, 0]}
+  - {mass_kg: 2.7, com_m: [0, 0.07, 0.03], inertia_kgm2: [0.03, 0.01, 0.029, 0, 0, 0]}
+  - {mass_kg: 1.7, com_m: [0, 0.02, -0.1], inertia_kgm2: [0.02, 0.018, 0.005, 0, 0, 0]}
+  - {mass_kg: 1.8, com_m: [0, -0.002, 0.0], inertia_kgm2: [0.005, 0.0036, 0.0047, 0, 0, 0]}
+  - {mass_kg: 0.3, com_m: [0, 0, 0.07], inertia_kgm2: [0.001, 0.001, 0.001, 0, 0, 0]}

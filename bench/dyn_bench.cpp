@@ -26,7 +26,7 @@ const dyn::Multibody& model(int which) {
   return which == 0 ? iiwa : which == 1 ? dcma : olaf;
 }
 
-const char* label(int which) { return which == 0 ? "iiwa (7 joints)" : which == 1 ? "dcma (5 coordinates, 9 bodies)" : "olaf"; }
+const char* label(int which) { return which == 0 ? "iiwa (7 joints)" : which == 1 ? "dcma (5 coordinates, 7 bodies)" : "olaf"; }
 
 // 256 states: joints over +-1 rad, rates +-0.5 rad/s, accelerations +-1 rad/s^2, a deck that
 // rolls and heaves (omega 0.05 rad/s, omegadot 0.02 rad/s^2, 1 m/s^2, gravity tilted 5 deg).

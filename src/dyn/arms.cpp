@@ -18,6 +18,22 @@ Body body(std::string name, int parent, const kin::DhJoint& joint,
   return b;
 }
 
+// Two bodies rigidly joined, both given in the same frame: one body with their total mass, their
+// common centre of mass and the inertia about it (parallel-axis theorem).
+kin::BodyInertia joined(const kin::BodyInertia& a, const kin::BodyInertia& b) {
+  kin::BodyInertia out;
+  out.mass_kg = a.mass_kg + b.mass_kg;
+  if (out.mass_kg <= 0.0) return out;
+  out.com_m = (a.mass_kg * a.com_m + b.mass_kg * b.com_m) / out.mass_kg;
+  const auto shifted = [&](const kin::BodyInertia& x) {
+    const Eigen::Vector3d d = x.com_m - out.com_m;
+    return Eigen::Matrix3d(x.inertia_com_kgm2 + x.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                             d * d.transpose()));
+  };
+  out.inertia_com_kgm2 = shifted(a) + shifted(b);
+  return out;
+}
+
 void finish(Multibody& m, const std::string& source) {
   try {
     m.validate();
@@ -49,22 +65,23 @@ Multibody loading_arm_multibody(const kin::ArmModel& arm) {
   m.free_damping_nms_rad[kThetaDeck] = in.style80_damping_nms_rad;
   // DH variables (Table 2.6): q1 = phi, q2 = -alpha, q3 = alpha - beta, q4 = beta - theta_deck,
   // q5 = gamma.
-  const std::array<Body, 9> bodies = {
+  // The counterweights are fixed to the inboard link and to the crank: each is joined to its
+  // carrier (one rigid body, fewer bodies per pass; the arm file keeps them apart).
+  const std::array<Body, 7> bodies = {
       body("turntable", -1, dh[0], {{kPhi, 1.0}}, in.links[0]),
-      body("inboard", 0, dh[1], {{kAlpha, -1.0}}, in.links[1]),
+      body("inboard with its counterweight", 0, dh[1], {{kAlpha, -1.0}},
+           joined(in.links[1], in.inboard_counterweight)),
       body("outboard", 1, dh[2], {{kAlpha, 1.0}, {kBeta, -1.0}}, in.links[2]),
       body("style80", 2, dh[3], {{kBeta, 1.0}, {kThetaDeck, -1.0}}, in.links[3]),
       body("swivel_coupler", 3, dh[4], {{kGamma, 1.0}}, in.links[4]),
-      body("inboard_counterweight", 1, kin::DhJoint{}, {}, in.inboard_counterweight),
       // R_k = X_01 Rx(alpha_2) Tx(d_2) Rz(q2 + q3 + theta_2 + theta_3) Tz(r_2): the axes of R_3 at
       // the origin of R_2; its variable q2 + q3 = -beta.
-      body("crank", 0,
+      body("crank with the outboard counterweight", 0,
            kin::DhJoint{dh[1].alpha_rad, dh[1].d_m, dh[1].theta_offset_rad + dh[2].theta_offset_rad,
                         dh[1].r_m},
-           {{kBeta, -1.0}}, in.crank),
-      body("outboard_counterweight", 6, kin::DhJoint{}, {}, in.outboard_counterweight),
+           {{kBeta, -1.0}}, joined(in.crank, in.outboard_counterweight)),
       // R_l = R_k Tx(-c) Rz(-q3 - theta_3): the axes of R_2 at the crank pin.
-      body("rod", 6, kin::DhJoint{0.0, -in.crank_length_m, -dh[2].theta_offset_rad, 0.0},
+      body("rod", 5, kin::DhJoint{0.0, -in.crank_length_m, -dh[2].theta_offset_rad, 0.0},
            {{kAlpha, -1.0}, {kBeta, 1.0}}, in.rod),
   };
   m.body_count = static_cast<int>(bodies.size());

@@ -24,16 +24,7 @@ void cos_sin(double angle, double& c, double& s) noexcept {
   }
 }
 
-// X_{parent,body} = Rx(alpha) Tx(d) Rz(theta) Tz(r) (eq. A.4) written out.
-void joint_transform(const kin::DhJoint& j, double s_rad, Matrix3d& R, Vector3d& t) noexcept {
-  double ca, sa, ct, st;
-  cos_sin(j.alpha_rad, ca, sa);
-  cos_sin(s_rad + j.theta_offset_rad, ct, st);
-  R(0, 0) = ct, R(0, 1) = -st, R(0, 2) = 0.0;
-  R(1, 0) = ca * st, R(1, 1) = ca * ct, R(1, 2) = -sa;
-  R(2, 0) = sa * st, R(2, 1) = sa * ct, R(2, 2) = ca;
-  t = Vector3d(j.d_m, -sa * j.r_m, ca * j.r_m);
-}
+const Matrix3d kIdentity = Matrix3d::Identity();
 
 // A body's non-zero couplings: its joint variable is sum over them of coefficient x q_index.
 struct Coupling {
@@ -74,18 +65,20 @@ Configuration configuration(const Multibody& m, const Coordinates& q) noexcept {
         cp.coefficient[static_cast<std::size_t>(cp.count++)] = coefficient;
       }
     }
-    Matrix3d R;
-    Vector3d t;
-    joint_transform(b.joint, cp.of(q), R, t);
-    if (b.parent < 0) {
-      g.R_0b[ui] = R;
-      g.o[ui] = g.r[ui] = t;
-    } else {
-      const auto up = static_cast<std::size_t>(b.parent);
-      g.R_0b[ui] = g.R_0b[up] * R;
-      g.r[ui] = g.R_0b[up] * t;
-      g.o[ui] = g.o[up] + g.r[ui];
-    }
+    // R_0b = R_0p Rx(alpha) Rz(theta): Rx turns the parent's columns y, z, Rz the result's x, y;
+    // the origin step R_0p (d x + r Rx(alpha) z) = d x_p + r z_b (eq. A.4).
+    double ca, sa, ct, st;
+    cos_sin(b.joint.alpha_rad, ca, sa);
+    cos_sin(cp.of(q) + b.joint.theta_offset_rad, ct, st);
+    const Matrix3d& P = b.parent < 0 ? kIdentity : g.R_0b[static_cast<std::size_t>(b.parent)];
+    const Vector3d y_alpha = ca * P.col(1) + sa * P.col(2);
+    const Vector3d z_b = ca * P.col(2) - sa * P.col(1);
+    Matrix3d& R = g.R_0b[ui];
+    R.col(0) = ct * P.col(0) + st * y_alpha;
+    R.col(1) = ct * y_alpha - st * P.col(0);
+    R.col(2) = z_b;
+    g.r[ui] = b.joint.d_m * P.col(0) + b.joint.r_m * z_b;
+    g.o[ui] = b.parent < 0 ? g.r[ui] : Vector3d(g.o[static_cast<std::size_t>(b.parent)] + g.r[ui]);
     g.z[ui] = g.R_0b[ui].col(2);
     g.c[ui] = g.R_0b[ui] * b.inertia.com_m;
     g.I[ui] = g.R_0b[ui] * b.inertia.inertia_com_kgm2 * g.R_0b[ui].transpose();
@@ -199,32 +192,25 @@ Coordinates mass_column(const Multibody& m, const Configuration& g, int j) noexc
 // (no angular velocity anywhere): M's column j the pass of a unit acceleration of coordinate j,
 // B the pass of the base's angular acceleration, G the pass of gravity and the base origin's
 // acceleration. From rest, each of these motions moves every subtree of the tree rigidly, so
-// each pass reduces to the composite inertias of the subtrees (mass, first and second moments,
+// each pass reduces to the composite inertias of the subtrees (mass, first moment, inertia,
 // summed once per configuration): the same torques as the body-by-body pass (tests/dyn check
 // them against rnea), at a fraction of its cost.
 struct Composite {
   double mass = 0.0;
-  Vector3d first = Vector3d::Zero();   // sum m p_G, about the origin of R_0
-  Matrix3d inertia = Matrix3d::Zero();  // the rotational inertia about the origin of R_0
+  Vector3d first = Vector3d::Zero();    // h = sum m p_G, about the origin of R_0
+  Matrix3d inertia = Matrix3d::Zero();  // J(0): the rotational inertia about the origin of R_0
 };
 
-// The force [N per rad/s^2] and the moment about o [N m per rad/s^2] that a unit angular
-// acceleration about the axis z through o needs for the composite `c` at rest: the inertia about
-// o, J(o) = J(0) - (2 o.h - m |o|^2) 1 + h o' + o h' - m o o', applied to z.
-void unit_rotation_wrench(const Composite& c, const Vector3d& o, const Vector3d& z, Vector3d& force,
-                          Vector3d& moment) noexcept {
-  const Vector3d& h = c.first;
-  force = z.cross(h - c.mass * o);
-  const double oz = o.dot(z);
-  moment = c.inertia * z - (2.0 * o.dot(h) - c.mass * o.squaredNorm()) * z + oz * h +
-           h.dot(z) * o - (c.mass * oz) * o;
-}
-
+// In Pluecker coordinates at the origin of R_0, a joint's axis line is (z, o x z), and a unit
+// acceleration about it from rest is the motion (angular z, linear o x z at the origin). The
+// wrench that motion needs for a composite (m, h, J(0)) is f = m (o x z) + z x h and, about the
+// origin, L = J(0) z + h x (o x z); a joint a carries the torque z_a . L + (o_a x z_a) . f.
 void composite_terms(const Multibody& m, const Configuration& g, const BaseMotion& base,
                      DynamicsSplit& s) noexcept {
   const int n = m.coordinate_count;
   const int nb = m.body_count;
   std::array<Composite, kMaxBodies> composite;
+  std::array<Vector3d, kMaxBodies> axis_moment;  // o_a x z_a of every joint axis
   for (int i = nb - 1; i >= 0; --i) {
     const auto ui = static_cast<std::size_t>(i);
     const kin::BodyInertia& I = m.bodies[ui].inertia;
@@ -240,6 +226,7 @@ void composite_terms(const Multibody& m, const Configuration& g, const BaseMotio
       up.first += c.first;
       up.inertia += c.inertia;
     }
+    axis_moment[ui] = g.o[ui].cross(g.z[ui]);
   }
   s.M = MassMatrix::Zero(n, n);
   s.G = Coordinates::Zero(n);
@@ -251,12 +238,12 @@ void composite_terms(const Multibody& m, const Configuration& g, const BaseMotio
     const Coupling& cb = g.coupling[ub];
     if (cb.count == 0) continue;  // a fixed body is no joint
     const Composite& c = composite[ub];
-    const Vector3d& o = g.o[ub];
     const Vector3d& z = g.z[ub];
-    // G and B: the joint's torque when the whole subtree is moved from rest by the base.
-    const double tau_g = z.dot((c.first - c.mass * o).cross(a_linear));
-    // sum of m (p - o) x (alpha x p) + I_G alpha: J(0) alpha - o x (alpha x h).
-    const double tau_b = z.dot(c.inertia * alpha - o.cross(alpha.cross(c.first)));
+    const Vector3d& mz = axis_moment[ub];
+    // G: the uniform acceleration a_0 - g (f = m a, L = h x a); B: the base's angular
+    // acceleration about the origin of R_0 (f = alpha x h, L = J(0) alpha).
+    const double tau_g = z.dot(c.first.cross(a_linear)) + mz.dot(c.mass * a_linear);
+    const double tau_b = z.dot(c.inertia * alpha) + mz.dot(alpha.cross(c.first));
     for (int e = 0; e < cb.count; ++e) {
       const int k = cb.index[static_cast<std::size_t>(e)];
       const double ck = cb.coefficient[static_cast<std::size_t>(e)];
@@ -265,13 +252,13 @@ void composite_terms(const Multibody& m, const Configuration& g, const BaseMotio
     }
     // M: a unit acceleration of this joint moves its subtree rigidly; every joint from here to
     // the base carries the wrench (H_ab of the tree, projected through the couplings).
-    Vector3d force, moment;
-    unit_rotation_wrench(c, o, z, force, moment);
+    const Vector3d force = c.mass * mz + z.cross(c.first);
+    const Vector3d moment = c.inertia * z + c.first.cross(mz);
     for (int a = b; a >= 0; a = m.bodies[static_cast<std::size_t>(a)].parent) {
       const auto ua = static_cast<std::size_t>(a);
       const Coupling& ca = g.coupling[ua];
       if (ca.count == 0) continue;
-      const double h_ab = g.z[ua].dot(moment + (o - g.o[ua]).cross(force));
+      const double h_ab = g.z[ua].dot(moment) + axis_moment[ua].dot(force);
       if (ca.count == 1 && cb.count == 1) {  // the common case: one coordinate per joint
         const double v = ca.coefficient[0] * h_ab * cb.coefficient[0];
         s.M(ca.index[0], cb.index[0]) += v;

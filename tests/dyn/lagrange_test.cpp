@@ -114,7 +114,7 @@ TEST(DynLagrange, DetectsAPerturbedModelOrBase) {
   core::Random rng(207);
   const Multibody m = test::arm_model("olaf");
   Multibody heavier = m;
-  heavier.bodies[8].inertia.mass_kg *= 1.01;
+  heavier.bodies[6].inertia.mass_kg *= 1.01;  // the rod
   const State s = random_state(rng, m);
   const EarthBase base = random_earth_base(rng);
   const Coordinates reference = lagrange_tau(m, base, s.q, s.qd, s.qdd);
@@ -289,15 +289,15 @@ TEST(DynLagrange, ParallelogramClosesAndToolIsTheCoupler) {
         const auto& v = p[static_cast<std::size_t>(body)];
         return Eigen::Vector3d(v[0], v[1], v[2]);
       };
-      // Bodies: 1 inboard (R_2), 2 outboard (R_3), 6 crank, 8 rod.
-      const Eigen::Vector3d rod_end = origin(8) + d3 * col(8, 0);
+      // Bodies: 1 inboard (R_2), 2 outboard (R_3), 5 crank, 6 rod.
+      const Eigen::Vector3d rod_end = origin(6) + d3 * col(6, 0);
       const Eigen::Vector3d extension = origin(2) - c * col(2, 0);
       const Eigen::Vector3d gap = rod_end - extension;
       const Eigen::Vector3d axis = col(1, 2);
       worst_loop = std::max(worst_loop, (gap - gap.dot(axis) * axis).norm());
       EXPECT_NEAR(std::abs(gap.dot(axis)), std::abs(r3), 1e-9);
-      EXPECT_LT((col(8, 0) - col(1, 0)).norm(), 1e-12);  // the rod is parallel to the inboard link
-      EXPECT_LT((col(6, 0) - col(2, 0)).norm(), 1e-12);  // the crank turns with the outboard link
+      EXPECT_LT((col(6, 0) - col(1, 0)).norm(), 1e-12);  // the rod is parallel to the inboard link
+      EXPECT_LT((col(5, 0) - col(2, 0)).norm(), 1e-12);  // the crank turns with the outboard link
       const Eigen::Isometry3d X_kin = kin::forward_kinematics(arm, r, att);
       const Eigen::Isometry3d X_dyn = body_poses(m, q).X_0tool;
       worst_tool = std::max(worst_tool, (X_kin.matrix() - X_dyn.matrix()).cwiseAbs().maxCoeff());

@@ -25,7 +25,7 @@ void expect_invalid(const Multibody& m, std::initializer_list<std::string> fragm
 TEST(DynModel, ArmsBuildFromTheirFiles) {
   const Multibody dcma = test::arm_model("dcma");
   EXPECT_EQ(dcma.coordinate_count, kLoadingArmCoordinates);
-  EXPECT_EQ(dcma.body_count, 9);
+  EXPECT_EQ(dcma.body_count, 7);  // the counterweights joined to the inboard link and the crank
   EXPECT_EQ(dcma.free_count(), 1);
   EXPECT_TRUE(dcma.free[kThetaDeck]);
   // About 100 t (the thesis' DCMA), the OLAF at 1/4 scale (masses / 64).

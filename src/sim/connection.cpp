@@ -33,17 +33,7 @@ void ConnectionScenario::validate() const {
     msg << where << field << " = " << value << ": " << what;
     throw std::invalid_argument(msg.str());
   };
-  if (!motion) throw std::invalid_argument(where + "no manifold motion");
-  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) fail("duration_s", duration_s, "must be > 0");
-  if (!(controller_period_s > 0.0) || !std::isfinite(controller_period_s)) {
-    fail("controller_period_s", controller_period_s, "must be > 0");
-  }
-  try {
-    planner.validate();
-    (void)planning_steps_of(planner.planning_period_s, controller_period_s);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + "planning: " + e.what());
-  }
+  check_loop_timing(where, motion != nullptr, duration_s, controller_period_s, planner);
   for (const SensorSpec* s : {&total_station, &imu}) {
     const std::string which = s == &imu ? "sensors.imu" : "sensors.total_station";
     if (!(s->rate_hz > 0.0) || !std::isfinite(s->rate_hz)) fail(which + ".rate_hz", s->rate_hz, "must be > 0");

@@ -52,21 +52,11 @@ void PursuitScenario::validate() const {
   const std::string where = "pursuit scenario '" + name + "': ";
   auto fail = [&](const std::string& field, double value, const std::string& what) {
     std::ostringstream msg;
-    msg << where << field << " = " << value << " " << what;
+    msg << where << field << " = " << value << ": " << what;
     throw std::invalid_argument(msg.str());
   };
-  if (!motion) throw std::invalid_argument("pursuit scenario '" + name + "': no manifold motion");
-  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) fail("duration_s", duration_s, "must be > 0");
+  check_loop_timing(where, motion != nullptr, duration_s, controller_period_s, planner);
   if (!(warmup_s >= 0.0) || warmup_s >= duration_s) fail("warmup_s", warmup_s, "must be in [0, duration_s)");
-  if (!(controller_period_s > 0.0) || !std::isfinite(controller_period_s)) {
-    fail("controller_period_s", controller_period_s, "must be > 0");
-  }
-  try {
-    planner.validate();
-    (void)planning_steps_of(planner.planning_period_s, controller_period_s);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + "planning: " + e.what());
-  }
   if (!(distance_m >= 0.0) || !std::isfinite(distance_m)) fail("distance_m", distance_m, "must be >= 0");
   check_motion_for_arm(*motion, kin::load_builtin_loading_arm(arm), where);
 }

@@ -1,5 +1,8 @@
 #include "mla/sim/scenario_checks.hpp"
 
+#include "mla/core/yaml_reader.hpp"  // format_number
+#include "mla/sim/joint_drive.hpp"   // planning_steps_of
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -21,6 +24,25 @@ std::string point(const Eigen::Vector3d& p) {
 }
 
 }  // namespace
+
+void check_loop_timing(const std::string& where, bool has_motion, double duration_s,
+                       double controller_period_s, const plan::PlannerOptions& planner) {
+  const auto positive = [&](const char* field, double value) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(where + field + " = " + core::format_number(value) +
+                                  ": must be > 0");
+    }
+  };
+  if (!has_motion) throw std::invalid_argument(where + "no manifold motion");
+  positive("duration_s", duration_s);
+  positive("controller_period_s", controller_period_s);
+  try {
+    planner.validate();
+    (void)planning_steps_of(planner.planning_period_s, controller_period_s);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + "planning: " + e.what());
+  }
+}
 
 void check_motion_for_arm(const ManifoldMotion& motion, const kin::ArmModel& arm,
                           const std::string& where) {

@@ -6,10 +6,17 @@
 #include <string>
 
 #include "mla/kin/loading_arm.hpp"
+#include "mla/plan/predictive_planner.hpp"
 #include "mla/predict/predictor.hpp"
 #include "mla/sim/manifold_motion.hpp"
 
 namespace mla::sim {
+
+// The timing both closed loops share: a manifold motion (`has_motion`), a duration and a
+// controller period T_e [s] that are finite and > 0, and a valid planner whose period T_p is a
+// whole number of T_e. `where` prefixes the message ("FIELD = VALUE: why").
+void check_loop_timing(const std::string& where, bool has_motion, double duration_s,
+                       double controller_period_s, const plan::PlannerOptions& planner);
 
 // The manifold's mean position over the first minutes (the rest pose of a sine, the mean of a
 // sea) must lie in the arm's flanging area: a motion placed for another arm (say the DCMA's

@@ -10,6 +10,7 @@
 #include <kdl/rigidbodyinertia.hpp>
 #include <kdl/rotationalinertia.hpp>
 
+#include "../kdl_frames.hpp"
 #include "test_util.hpp"
 
 namespace mla::dyn {
@@ -17,12 +18,7 @@ namespace {
 
 using test::kPi;
 
-KDL::Frame to_kdl(const Eigen::Isometry3d& X) {
-  const auto& R = X.linear();
-  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
-                                  R(2, 1), R(2, 2)),
-                    KDL::Vector(X.translation().x(), X.translation().y(), X.translation().z()));
-}
+using mla::test::to_kdl;
 
 Eigen::Isometry3d rx_tx(double alpha, double d) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

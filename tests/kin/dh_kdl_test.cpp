@@ -11,6 +11,7 @@
 
 #include "mla/kin/arm_file.hpp"
 #include "mla/kin/dh.hpp"
+#include "../kdl_frames.hpp"
 #include "test_util.hpp"
 #include "mla/core/random.hpp"
 
@@ -19,12 +20,7 @@ namespace {
 
 using test::kPi;
 
-KDL::Frame to_kdl(const Eigen::Isometry3d& X) {
-  const auto& R = X.linear();
-  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
-                                  R(2, 1), R(2, 2)),
-                    KDL::Vector(X.translation().x(), X.translation().y(), X.translation().z()));
-}
+using mla::test::to_kdl;
 
 // A KDL chain of the same modified-DH parameters: a fixed root segment Rx(alpha_1) Tx(d_1), then
 // for each joint Rz(q) followed by Tz(r_j) Rx(alpha_{j+1}) Tx(d_{j+1}) (the tool after the last).

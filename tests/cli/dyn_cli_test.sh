@@ -4,12 +4,8 @@
 # accelerating base), the equivalence principle, the split summing to rnea on the loading arms,
 # every error path ({"error": ...}, status 1), and a short torque study's outputs.
 set -euo pipefail
-mla=$1
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-fail() { echo "dyn_cli_test: FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin dyn "$@"
 py=/usr/bin/python3
 
 # A one-link arm: joint axis z_0, link along x_1, m = 2 kg, COM at l = 0.5 m, inertia about the

@@ -5,12 +5,8 @@
 # flag and the value; --out paths that cannot be written fail at once; records that do not fit
 # in memory are refused with their size.
 set -uo pipefail
-mla=$1
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-fail() { echo "flags_cli_test: FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin flags "$@"
 
 sea_flags="--hs --period --gamma --direction-deg --scale --flng-roll-damping --fender-gap --lngc-heading-deg"
 predict_sea="--hs --period --direction-deg --gamma"

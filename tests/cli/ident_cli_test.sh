@@ -4,14 +4,9 @@
 # step; sweep -> a simulated joint with a dead zone -> gain-curve; an analytic FRF -> modes),
 # its outputs checked, and its errors (file, line, column and value; flags; output folders).
 set -euo pipefail
-mla=$1
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-fail() { echo "ident_cli_test: FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin ident "$@"
 py=/usr/bin/python3
-[[ -x $py ]] || py=python3
 # expect_error "TEXT" CMD...: the command fails (status != 0) and says TEXT.
 expect_error() {
   local text=$1

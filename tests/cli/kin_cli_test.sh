@@ -3,12 +3,8 @@
 # Checks the JSON schema, FK against a closed form, fk|ik round trips (loading arms and iiwa),
 # the error contract ({"error": ...}, status 1), --arm-file, and the figures.
 set -euo pipefail
-mla=$1
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-fail() { echo "kin_cli_test: FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin kin "$@"
 
 # 1. FK schema and the zero configuration in closed form (docs/kin.md): coupler at
 #    (r2+r3+r4+d6, -(d2+d3+d5+r6), r1-d4+r5) = (0.6, -12.5, -1.5) for the DCMA, R_c = I.

@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
 # Contract test of `mla otg batch` and `mla otg plot` (run by CTest: bash this MLA WORKDIR).
 set -euo pipefail
-mla=$1
-work=$2
-rm -rf "$work" && mkdir -p "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin otg "$@"
 
 # 1. Independent problems: header, one row per problem, the generator's refusals named in the
 #    error column; starts beyond the limits solved.

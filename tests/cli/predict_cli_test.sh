@@ -4,12 +4,8 @@
 # sums of sinusoids, so the checks have closed forms: a direct linear predictor with enough
 # inputs predicts a sum of 3 sinusoids exactly; persistence has MSE sum_i A_i^2 (1 - cos w_i h).
 set -euo pipefail
-mla=$1
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-fail() { echo "predict_cli_test: FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin predict "$@"
 
 awk 'BEGIN {
   print "# synthetic record for the predict CLI test";

@@ -4,12 +4,8 @@
 # (Froude similarity of the same seed), the spectrum job's files, the help text's direction
 # convention, the error contract, and (when the shared data are present) --vessel-model wamit.
 set -euo pipefail
-mla=$1
-work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-fail() { echo "sea_cli_test: FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin sea "$@"
 
 # 1. The contract columns, the sampling and the statistics of the reference scene (parametric).
 "$mla" sea --preset reference --duration 3600 --dt 0.1 --seed 5 --out ref.csv 2> log.txt ||

@@ -2,10 +2,8 @@
 # Contract test of `mla run` (the main job) and `mla pursuit`: outputs, metrics keys, scenario
 # files and their errors, --seed. The report in a browser: tests/sim/report_test.py.
 set -euo pipefail
-mla=$1
-work=$2
-rm -rf "$work" && mkdir -p "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cli_test_begin sim "$@"
 
 # 1. The built-in default scenario, as `make demo` runs it.
 "$mla" run --out "$work/run" --quiet > "$work/run.txt"

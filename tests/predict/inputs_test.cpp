@@ -16,17 +16,9 @@
 namespace mla::predict {
 namespace {
 
-MotionSeries data() {
-  sea::Scene scene = sea::reference_scene();
-  scene.sea.direction_rad = 1.0;
-  Vector6 mean;
-  mean << 0.0, -10.0, -6.0, 0.0, 0.0, 0.0;
-  return synthesize_linearized(scene, FloorOptions{}, 1600.0, 300, 5, mean);
-}
-
 nlohmann::json model_json() {
   const auto dir = test::scratch_dir("inputs");
-  const auto p = train_linear(PredictorKind::Linear, data(), {0.8, 10, 4}, {});
+  const auto p = train_linear(PredictorKind::Linear, test::small_record(), {0.8, 10, 4}, {});
   save_model(*p, dir / "linear.json");
   return nlohmann::json::parse(core::read_text_file(dir / "linear.json"));
 }
@@ -75,7 +67,7 @@ TEST(PredictInputs, ModelFilesOfExtremeMagnitudeAreRefused) {
 
 // A predictor whose predictions overflow: the evaluation throws, it never reports null.
 TEST(PredictInputs, NonFiniteErrorsAreAnErrorNotAResult) {
-  const MotionSeries s = data();
+  const MotionSeries s = test::small_record();
   const PredictorShape sh{0.8, 10, 4};
   auto p = train_linear(PredictorKind::Linear, s, sh, {});
   std::vector<Eigen::MatrixXd> w = p->weights();

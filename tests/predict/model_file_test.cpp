@@ -11,14 +11,6 @@
 namespace mla::predict {
 namespace {
 
-MotionSeries data() {
-  sea::Scene scene = sea::reference_scene();
-  scene.sea.direction_rad = 1.0;
-  Vector6 mean;
-  mean << 0.0, -10.0, -6.0, 0.0, 0.0, 0.0;
-  return synthesize_linearized(scene, FloorOptions{}, 1600.0, 300, 5, mean);
-}
-
 std::string read_all(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
@@ -36,7 +28,7 @@ std::string load_error(const std::filesystem::path& p, int expected = 0) {
 }
 
 std::vector<std::unique_ptr<Predictor>> all_kinds() {
-  const MotionSeries s = data();
+  const MotionSeries s = test::small_record();
   const PredictorShape sh{0.8, 10, 4};
   std::vector<std::unique_ptr<Predictor>> ps;
   ps.push_back(std::make_unique<PersistencePredictor>(sh));
@@ -57,7 +49,7 @@ std::vector<std::unique_ptr<Predictor>> all_kinds() {
 
 TEST(ModelFile, RoundTripGivesIdenticalPredictions) {
   const auto dir = test::scratch_dir("model");
-  const MotionSeries s = data();
+  const MotionSeries s = test::small_record();
   for (auto& p : all_kinds()) {
     const auto path = dir / (std::string(to_string(p->kind())) + ".json");
     save_model(*p, path);

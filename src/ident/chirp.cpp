@@ -1,5 +1,5 @@
 #include "mla/ident/chirp.hpp"
-#include "mla/core/yaml_reader.hpp"  // format_number
+#include "checks.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -11,8 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxSamples = 1e8;
 
-// Nine digits: samples a few microseconds apart stay distinct in the messages.
-std::string num(double v) { return core::format_number(v, 9); }
+using detail::num;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);

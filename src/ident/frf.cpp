@@ -5,15 +5,14 @@
 
 #include "mla/ident/table.hpp"
 #include "mla/sea/spectral_analysis.hpp"
-#include "mla/core/yaml_reader.hpp"  // format_number
+#include "checks.hpp"
 
 namespace mla::ident {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Nine digits: samples a few microseconds apart stay distinct in the messages.
-std::string num(double v) { return core::format_number(v, 9); }
+using detail::num;
 
 }  // namespace
 

@@ -1,5 +1,5 @@
 #include "mla/ident/gain_curve.hpp"
-#include "mla/core/yaml_reader.hpp"  // format_number
+#include "checks.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -12,8 +12,7 @@ namespace {
 constexpr double kLevelTolerance = 1e-9;  // two commands closer than this are the same level
 constexpr double kMaxSamples = 1e8;
 
-// Nine digits: samples a few microseconds apart stay distinct in the messages.
-std::string num(double v) { return core::format_number(v, 9); }
+using detail::num;
 
 void require(bool ok, const std::string& field, double v, const std::string& range) {
   if (!ok) throw std::invalid_argument(field + " " + num(v) + " out of range " + range);
@@ -145,16 +144,12 @@ GainCurve analyze_gain_curve(std::span<const double> t, std::span<const double> 
                              std::span<const double> y, const GainCurveOptions& options) {
   options.validate();
   const std::size_t n = t.size();
-  if (u.size() != n || y.size() != n)
-    throw std::invalid_argument("t, command and output must have the same length");
+  detail::check_series(t, u, y, "t, command and output must have the same length", "sample", "t",
+                       "s");
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(t[i]) || !std::isfinite(u[i]) || !std::isfinite(y[i]))
-      throw std::invalid_argument("sample " + std::to_string(i) + " is not finite");
     if (std::abs(u[i]) > 1.0)
       throw std::invalid_argument("command " + num(u[i]) + " at t = " + num(t[i]) +
                                   " s outside the valve's range [-1, 1]");
-    if (i > 0 && !(t[i] > t[i - 1]))
-      throw std::invalid_argument("t does not increase at t = " + num(t[i]) + " s");
   }
   // The steps: runs of a constant command; each one's velocity over its settled part.
   std::vector<GainPoint> steps;

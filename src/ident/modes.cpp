@@ -1,5 +1,5 @@
 #include "mla/ident/modes.hpp"
-#include "mla/core/yaml_reader.hpp"  // format_number
+#include "checks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +9,7 @@
 namespace mla::ident {
 namespace {
 
-// Nine digits: samples a few microseconds apart stay distinct in the messages.
-std::string num(double v) { return core::format_number(v, 9); }
+using detail::num;
 
 }  // namespace
 
@@ -26,15 +25,9 @@ std::vector<Mode> find_modes(std::span<const double> f, std::span<const double> 
                              std::span<const double> coherence, const ModeOptions& options) {
   options.validate();
   const std::size_t n = f.size();
-  if (db.size() != n || coherence.size() != n)
-    throw std::invalid_argument("f, magnitude and coherence must have the same length");
+  detail::check_series(f, db, coherence, "f, magnitude and coherence must have the same length",
+                       "bin", "f", "Hz");
   if (n < 3) throw std::invalid_argument("an FRF needs at least 3 bins to hold a mode");
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(f[i]) || !std::isfinite(db[i]) || !std::isfinite(coherence[i]))
-      throw std::invalid_argument("bin " + std::to_string(i) + " is not finite");
-    if (i > 0 && !(f[i] > f[i - 1]))
-      throw std::invalid_argument("f does not increase at " + num(f[i]) + " Hz");
-  }
   std::vector<double> mag(n);
   for (std::size_t i = 0; i < n; ++i) mag[i] = std::pow(10.0, db[i] / 20.0);
   std::vector<Mode> modes;

@@ -1,5 +1,5 @@
 #include "mla/ident/step.hpp"
-#include "mla/core/yaml_reader.hpp"  // format_number
+#include "checks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,7 @@
 namespace mla::ident {
 namespace {
 
-// Nine digits: samples a few microseconds apart stay distinct in the messages.
-std::string num(double v) { return core::format_number(v, 9); }
+using detail::num;
 
 void check_fraction(const char* name, double v) {
   if (!(v > 0.0 && v <= 0.5))
@@ -39,15 +38,9 @@ StepMetrics step_metrics(std::span<const double> t, std::span<const double> u,
                          std::span<const double> y, const StepOptions& options) {
   options.validate();
   const std::size_t n = t.size();
-  if (u.size() != n || y.size() != n)
-    throw std::invalid_argument("t, input and output must have the same length");
+  detail::check_series(t, u, y, "t, input and output must have the same length", "sample", "t",
+                       "s");
   if (n < 4) throw std::invalid_argument("a step response needs at least 4 samples");
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(t[i]) || !std::isfinite(u[i]) || !std::isfinite(y[i]))
-      throw std::invalid_argument("sample " + std::to_string(i) + " is not finite");
-    if (i > 0 && !(t[i] > t[i - 1]))
-      throw std::invalid_argument("t does not increase at t = " + num(t[i]) + " s");
-  }
   // The step instant from the input: the first sample past half of the input's change.
   const double u_first = u[0], u_last = u[n - 1];
   const double du_total = u_last - u_first;

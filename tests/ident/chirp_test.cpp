@@ -3,6 +3,8 @@
 // closed-form frequency integrates to one cycle), and its periodicity.
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -62,12 +64,7 @@ TEST(Chirp, InstantaneousFrequencyIntegratesToOneCycleBetweenRisingZeroCrossings
 
 TEST(Chirp, RefusesImpossibleDesigns) {
   auto fails = [](id::ChirpDesign d, const std::string& text) {
-    try {
-      (void)id::plan_chirp(d);
-      ADD_FAILURE() << "accepted; expected: " << text;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
+    mla::test::expect_invalid_argument([&] { (void)id::plan_chirp(d); }, text);
   };
   id::ChirpDesign d;
   d.fs_hz = 100.01;

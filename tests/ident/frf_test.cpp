@@ -4,6 +4,8 @@
 // against scipy.signal is checked by frf_scipy_test.py.
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
@@ -126,12 +128,7 @@ TEST(Frf, WhiteNoiseThroughADelayLineGivesUnitGainAndLinearPhase) {
 
 TEST(Frf, RefusesBadOptionsAndDegenerateSignals) {
   auto fails = [](auto&& call, const std::string& text) {
-    try {
-      call();
-      ADD_FAILURE() << "accepted; expected: " << text;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
+    mla::test::expect_invalid_argument(call, text);
   };
   std::vector<double> x(1000), y(1000);
   mla::core::Random rng(1);

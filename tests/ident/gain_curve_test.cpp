@@ -4,6 +4,8 @@
 // and K(K^-1(w)) = w; a non-monotonic curve is an error.
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -152,12 +154,7 @@ TEST(GainCurve, NonMonotonicCurveIsAnError) {
 TEST(GainCurve, RefusesBadRecordings) {
   const Recording r = run(Curve{}, {});
   auto fails = [](auto&& call, const std::string& text) {
-    try {
-      call();
-      ADD_FAILURE() << "accepted; expected: " << text;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
+    mla::test::expect_invalid_argument(call, text);
   };
   Recording big = r;
   big.u[100] = 1.5;

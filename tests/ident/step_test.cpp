@@ -3,6 +3,8 @@
 // on the closed form), and against MATLAB's stepinfo figures for that system.
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <cmath>
 #include <complex>
 #include <algorithm>
@@ -151,12 +153,8 @@ TEST(StepMetrics, ADelayShiftsEveryInstantAndANegativeStepMirrorsTheMetrics) {
 TEST(StepMetrics, RefusesWhatIsNotAStepResponse) {
   Record r = record(1e-2, 14.0);
   auto fails = [](const Record& rec, const std::string& text, id::StepOptions o = {}) {
-    try {
-      (void)id::step_metrics(rec.t, rec.u, rec.y, o);
-      ADD_FAILURE() << "accepted; expected: " << text;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
+    mla::test::expect_invalid_argument([&] { (void)id::step_metrics(rec.t, rec.u, rec.y, o); },
+                                       text);
   };
   Record flat = r;
   for (double& u : flat.u) u = 1.0;

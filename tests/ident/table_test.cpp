@@ -3,6 +3,8 @@
 // trips exactly.
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -15,12 +17,8 @@ namespace {
 namespace id = mla::ident;
 
 void expect_error(const std::string& text, const std::string& expected) {
-  try {
-    (void)id::parse_table(text, "rec.csv", "t");
-    ADD_FAILURE() << "accepted; expected: " << expected;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-  }
+  mla::test::expect_invalid_argument([&] { (void)id::parse_table(text, "rec.csv", "t"); },
+                                     expected);
 }
 
 TEST(Table, ParsesHeaderRowsCommentsAndLines) {

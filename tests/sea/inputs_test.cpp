@@ -2,6 +2,8 @@
 // metadata file round-trips and is read strictly.
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <string>
 
 #include "mla/sea/scene_metadata.hpp"
@@ -12,12 +14,7 @@ namespace {
 
 template <class F>
 void expect_invalid(F&& f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "accepted; expected an error with '" << fragment << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  mla::test::expect_invalid_argument(f, fragment);
 }
 
 // Hs 1e308 overflowed m0 to NaN; periods of 1e-3 s and 1e300 s gave all-zero records.

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -198,12 +200,7 @@ TEST(Connection, ShorterControllerPeriodStillConnects) {
 }
 
 void expect_invalid(const ConnectionScenario& s, const std::string& needle) {
-  try {
-    s.validate();
-    ADD_FAILURE() << "accepted; expected: " << needle;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
+  mla::test::expect_invalid_argument([&] { s.validate(); }, needle);
 }
 
 TEST(Connection, InconsistentScenariosAreRefusedBeforeTheRun) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../expect_invalid.hpp"
+
 #include <limits>
 
 #include <filesystem>
@@ -312,13 +314,9 @@ TEST(ScenarioFile, EveryKeyIsRead) {
 }
 
 void expect_connection_error(const std::string& yaml, const std::string& needle) {
-  try {
-    (void)parse_connection_scenario(yaml, "test.yaml");
-    ADD_FAILURE() << "accepted: " << yaml;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-        << "message: " << e.what() << "\nexpected: " << needle;
-  }
+  SCOPED_TRACE(yaml);
+  mla::test::expect_invalid_argument([&] { (void)parse_connection_scenario(yaml, "test.yaml"); },
+                                     needle);
 }
 
 TEST(ScenarioFile, BadConnectionFilesAreRefusedAtTheirLine) {
@@ -450,13 +448,9 @@ TEST(ScenarioFile, FilesThatCannotBeReadAreClearErrors) {
 }
 
 void expect_pursuit_error(const std::string& text, const std::string& needle) {
-  try {
-    (void)parse_pursuit_scenario(text, "bad.yaml");
-    ADD_FAILURE() << "accepted: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-        << "message: " << e.what() << "\nexpected: " << needle;
-  }
+  SCOPED_TRACE(text);
+  mla::test::expect_invalid_argument([&] { (void)parse_pursuit_scenario(text, "bad.yaml"); },
+                                     needle);
 }
 
 TEST(ScenarioFile, PursuitFilesOverrideTheirBaseStrictly) {

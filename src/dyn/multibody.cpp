@@ -79,7 +79,7 @@ Configuration configuration(const Multibody& m, const Coordinates& q) noexcept {
     R.col(2) = z_b;
     g.r[ui] = b.joint.d_m * P.col(0) + b.joint.r_m * z_b;
     g.o[ui] = b.parent < 0 ? g.r[ui] : Vector3d(g.o[static_cast<std::size_t>(b.parent)] + g.r[ui]);
-    g.z[ui] = g.R_0b[ui].col(2);
+    g.z[ui] = z_b;
     g.c[ui] = g.R_0b[ui] * b.inertia.com_m;
     g.I[ui] = g.R_0b[ui] * b.inertia.inertia_com_kgm2 * g.R_0b[ui].transpose();
   }
@@ -96,8 +96,8 @@ struct PassInput {
 };
 
 // One Newton-Euler pass (eqs. 3.10-3.24, the thesis' recursion written in R_0 coordinates).
-// `Velocities` false: every angular velocity is zero (the M, G and B passes), which drops the
-// velocity products.
+// `Velocities` false: every angular velocity is zero (a pass from rest: a column of M alone),
+// which drops the velocity products.
 template <bool Velocities>
 Coordinates newton_euler(const Multibody& m, const Configuration& g, const PassInput& in) noexcept {
   const int nb = m.body_count;
@@ -176,6 +176,17 @@ void set_rates(const Multibody& m, const Configuration& g, const Coordinates& qd
     in.sd[ui] = g.coupling[ui].of(qd);
     in.sdd[ui] = qdd ? g.coupling[ui].of(*qdd) : 0.0;
   }
+}
+
+// The whole inverse dynamics at the configuration `g`: rates, accelerations and base motion.
+Coordinates full_pass(const Multibody& m, const Configuration& g, const Coordinates& qd,
+                      const Coordinates& qdd, const BaseMotion& base) noexcept {
+  PassInput in;
+  set_rates(m, g, qd, &qdd, in);
+  in.omega0 = base.omega_rad_s;
+  in.omega_dot0 = base.omega_dot_rad_s2;
+  in.accel0 = base.origin_accel_m_s2 - base.gravity_m_s2;
+  return newton_euler<true>(m, g, in);
 }
 
 // Column j of M alone: a unit acceleration of coordinate j, everything else at rest (eq. 3.26).
@@ -353,13 +364,7 @@ double Multibody::total_mass_kg() const noexcept {
 
 Coordinates rnea(const Multibody& m, const Coordinates& q, const Coordinates& qd,
                  const Coordinates& qdd, const BaseMotion& base) noexcept {
-  const Configuration g = configuration(m, q);
-  PassInput in;
-  set_rates(m, g, qd, &qdd, in);
-  in.omega0 = base.omega_rad_s;
-  in.omega_dot0 = base.omega_dot_rad_s2;
-  in.accel0 = base.origin_accel_m_s2 - base.gravity_m_s2;
-  return newton_euler<true>(m, g, in);
+  return full_pass(m, configuration(m, q), qd, qdd, base);
 }
 
 DynamicsSplit split(const Multibody& m, const Coordinates& q, const Coordinates& qd,
@@ -452,12 +457,7 @@ Coordinates free_accelerations(const Multibody& m, const Coordinates& q, const C
   if (nf == 0) return qdd;
   // The torque the free joints would need to stay unaccelerated, then M_ff.
   const Configuration g = configuration(m, q);
-  PassInput in;
-  set_rates(m, g, qd, &driven, in);
-  in.omega0 = base.omega_rad_s;
-  in.omega_dot0 = base.omega_dot_rad_s2;
-  in.accel0 = base.origin_accel_m_s2 - base.gravity_m_s2;
-  const Coordinates bias = newton_euler<true>(m, g, in);
+  const Coordinates bias = full_pass(m, g, qd, driven, base);
   MassMatrix M_ff(nf, nf);
   Coordinates rhs(nf);
   for (int c = 0; c < nf; ++c) {

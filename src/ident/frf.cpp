@@ -1,5 +1,6 @@
 #include "mla/ident/frf.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,9 +40,12 @@ Frf estimate_frf(std::span<const double> x, std::span<const double> y, double fs
     throw std::invalid_argument("input and output have different lengths (" +
                                 std::to_string(x.size()) + " and " + std::to_string(y.size()) +
                                 ")");
-  for (std::size_t i = 0; i < x.size(); ++i)
+  double peak = 0.0;  // the largest |sample|, to name an overflow of the spectra
+  for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
       throw std::invalid_argument("sample " + std::to_string(i) + " is not finite");
+    peak = std::max({peak, std::abs(x[i]), std::abs(y[i])});
+  }
   const auto overlap = static_cast<std::size_t>(std::floor(options.overlap *
                                                            static_cast<double>(options.nfft)));
   const std::size_t segments = welch_segments(x.size(), options.nfft, overlap);
@@ -64,6 +68,10 @@ Frf estimate_frf(std::span<const double> x, std::span<const double> y, double fs
   for (std::size_t k = 1; k < bins; ++k) {
     // The bin's frequency as scipy computes it (k fs / nfft rather than k / (nfft dt)).
     const double f = static_cast<double>(k) * fs_hz / static_cast<double>(options.nfft);
+    if (!std::isfinite(s.sxx[k]) || !std::isfinite(s.syy[k]) ||
+        !std::isfinite(std::abs(s.sxy[k])))
+      throw std::invalid_argument("the spectra overflow at " + num(f) + " Hz: samples up to " +
+                                  num(peak) + " are too large; rescale the recording");
     if (!(s.sxx[k] > 0.0))
       throw std::invalid_argument("the input has no power at " + num(f) +
                                   " Hz: the FRF is undefined there");

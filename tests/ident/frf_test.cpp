@@ -148,6 +148,10 @@ TEST(Frf, RefusesBadOptionsAndDegenerateSignals) {
   std::vector<double> bad = x;
   bad[17] = std::nan("");
   fails([&] { (void)id::estimate_frf(bad, y, 10.0, {.nfft = 64}); }, "sample 17 is not finite");
+  // Finite samples whose spectra overflow are named as such, not as an input without power.
+  std::vector<double> huge = x;
+  for (double& v : huge) v *= 1e300;
+  fails([&] { (void)id::estimate_frf(huge, y, 10.0, {.nfft = 64}); }, "the spectra overflow");
   EXPECT_EQ(id::welch_segments(1000, 64, 32), 30u);
   EXPECT_EQ(id::welch_segments(63, 64, 32), 0u);
 }

@@ -52,9 +52,14 @@ sanitize-configure: deps
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SANITIZE_OPTIMIZE)" \
 	  -DMLA_SANITIZE="$(SANITIZERS)" -DMLA_FUZZ=ON -DMLA_BUILD_BENCH=OFF $(LAUNCHER) $(CMAKE_FLAGS)
 
+# The browser cases (label browser) run in `make test` only: under the sanitizers the C++ they
+# reach is the screen's server, which hmi_server_test drives over HTTP there, and a page
+# rendered in software beside an instrumented controller and plant costs minutes.
+SANITIZE_CTEST_ARGS ?= -LE browser
+
 test-sanitize: sanitize-configure
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
-	ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
+	ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
 
 fuzz-build: sanitize-configure
 	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzz_all

@@ -8,5 +8,4 @@
 name: olaf-reference-sea
 description: reference sea state (Hs 2 m, T1 9 s, beam seas) Froude-scaled to 1/4, OLAF
 base: olaf-sine
-procedure: {clearance_stops: true}   # the monitor stops and retreats the arm (docs/sim.md)
 motion: {type: sea, hs_m: 2.0, period_s: 9.0, period_kind: t1, direction_deg: 90, scale: 4, vessels: parametric}

@@ -18,4 +18,3 @@ motion:
     fender_gap_m: 5.0
     lngc_heading_deg: 0
     lngc_x_offset_m: 0.0
-procedure: {clearance_stops: true}   # as dcma-reference-sea

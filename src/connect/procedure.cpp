@@ -1,5 +1,7 @@
 #include "mla/connect/procedure.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -212,7 +214,7 @@ const char* Procedure::refusal(Command command) const noexcept {
     case Command::Resume:
       return p == Phase::Stopped ? "" : "resume is allowed only after a stop";
     case Command::Stop:
-      if (p == Phase::Clamped) {
+      if (clamp_closed_) {
         return "stop refused: clamped, the arm follows the manifold (disconnect, or the emergency "
                "stop for the emergency release)";
       }
@@ -222,10 +224,25 @@ const char* Procedure::refusal(Command command) const noexcept {
 }
 
 void Procedure::enter(Phase phase, double time_s, const char* reason) noexcept {
+  // While the clamp is closed (the disconnection's opening), a stop would hold the drive
+  // against the manifold that carries the arm: the arm goes back to freewheel instead, clamped,
+  // and the disconnection is over (the alarm that asked for the stop stays raised).
+  if (phase == Phase::Stopping && clamp_closed_) {
+    phase = Phase::Clamped;
+    reason = "stop while the clamp is closed: back to freewheel, clamped";
+  }
   phase_ = phase;
   phase_start_s_ = time_s;
   reached_since_s_ = -1.0;
   last_reason_ = reason;
+}
+
+// A retreat moves the arm by itself: only when allowed (clearance_retreats), never after the
+// operator's emergency stop or a drive failure, nor on a sensor that is not ok.
+bool Procedure::may_retreat(const CycleInput& in) const noexcept {
+  bool sensors_ok = true;
+  for (const SensorStatus s : in.sensors) sensors_ok = sensors_ok && s == SensorStatus::Ok;
+  return options_.clearance_retreats && !motion_locked_ && sensors_ok;
 }
 
 void Procedure::raise(CycleOutput& out, AlarmCause cause, Alarm level, double value,
@@ -302,7 +319,7 @@ CycleOutput Procedure::update(const CycleInput& in) noexcept {
           enter(Phase::Returning, t, "park command");
           break;
         case Command::EmergencyStop:
-          if (phase_ == Phase::Clamped) {
+          if (clamp_closed_) {
             release_request_ = true;
             clamp_closed_ = false;
             raise(out, AlarmCause::EmergencyStop, Alarm::EmergencyRelease, 0.0, 0.0);
@@ -345,7 +362,7 @@ CycleOutput Procedure::update(const CycleInput& in) noexcept {
   // 3. Operating envelope, staged.
   const ProcedureOptions& o = options_;
   if (tracking(phase_)) {
-    bool stop = false;
+    bool stop = false, retreat = false;
     auto stage = [&](AlarmCause cause, bool stop_level, bool warning_level, double value,
                      double stop_threshold, double warning_threshold) {
       if (stop_level) {
@@ -365,17 +382,25 @@ CycleOutput Procedure::update(const CycleInput& in) noexcept {
     const double m = in.joint_margin_rad;
     stage(AlarmCause::JointMargin, m <= o.joint_margin_stop_rad, m <= o.joint_margin_warning_rad,
           m, o.joint_margin_stop_rad, o.joint_margin_warning_rad);
-    const double c = in.clearance_m, reach = in.clearance_stop_distance_m;
-    if (o.clearance_stops) {
-      stage(AlarmCause::Clearance, c <= reach + o.clearance_stop_m,
-            c <= reach + o.clearance_warning_m, c, reach + o.clearance_stop_m,
-            reach + o.clearance_warning_m);
-    } else if (c <= reach + o.clearance_warning_m) {
-      const double threshold = c <= reach + o.clearance_stop_m ? reach + o.clearance_stop_m
-                                                               : reach + o.clearance_warning_m;
-      raise(out, AlarmCause::Clearance, Alarm::Warning, c, threshold);
+    const double c = in.clearance_m, closing = in.clearance_closing_m;
+    const bool act = c <= closing + o.clearance_stop_m;
+    if (act && o.clearance_stops) {
+      raise(out, AlarmCause::Clearance, Alarm::Stop, c, closing + o.clearance_stop_m);
+      const bool stop_ends_clear = c - in.clearance_stop_distance_m > o.clearance_stop_m;
+      if (!stop_ends_clear && may_retreat(in)) {
+        retreat = true;
+      } else {
+        stop = true;
+      }
+    } else if (c <= closing + o.clearance_warning_m) {
+      raise(out, AlarmCause::Clearance, Alarm::Warning, c,
+            act ? closing + o.clearance_stop_m : closing + o.clearance_warning_m);
     }
-    if (stop) enter(Phase::Stopping, t, "operating envelope: stop level reached");
+    if (retreat) {
+      enter(Phase::Returning, t, "retreat: the clearance closes and no stop would end clear");
+    } else if (stop) {
+      enter(Phase::Stopping, t, "operating envelope: stop level reached");
+    }
   } else if (phase_ == Phase::Returning) {
     // The return goes away from the LNGC (it is also the retreat): the clearance warns only.
     const double c = in.clearance_m, reach = in.clearance_stop_distance_m;
@@ -438,13 +463,14 @@ CycleOutput Procedure::update(const CycleInput& in) noexcept {
       // operator's emergency stop or a drive failure (no motion without a new command), nor on
       // a stale or missing sensor (the retreat's path follows the measured manifold): then it
       // warns.
-      if (in.clearance_m <= in.clearance_stop_distance_m + o.clearance_stop_m) {
-        raise(out, AlarmCause::Clearance, Alarm::Warning, in.clearance_m,
-              in.clearance_stop_distance_m + o.clearance_stop_m);
-        bool sensors_ok = true;
-        for (const SensorStatus s : in.sensors) sensors_ok = sensors_ok && s == SensorStatus::Ok;
-        if (o.clearance_retreats && !motion_locked_ && sensors_ok) {
-          enter(Phase::Returning, t, "retreat: the manifold approaches the stopped arm");
+      {
+        const double reach = std::max(in.clearance_stop_distance_m, in.clearance_closing_m);
+        if (in.clearance_m <= reach + o.clearance_stop_m) {
+          raise(out, AlarmCause::Clearance, Alarm::Warning, in.clearance_m,
+                reach + o.clearance_stop_m);
+          if (may_retreat(in)) {
+            enter(Phase::Returning, t, "retreat: the manifold approaches the stopped arm");
+          }
         }
       }
       break;
@@ -474,10 +500,11 @@ CycleOutput Procedure::update(const CycleInput& in) noexcept {
 
   out.phase = phase_;
   out.target_distance_m = distance_.p;
-  out.track_target = tracking(phase_) && !(phase_ == Phase::Disconnecting &&
-                                           t - phase_start_s_ < options_.unclamp_time_s);
-  out.freewheel = phase_ == Phase::Clamped ||
-                  (phase_ == Phase::Disconnecting && t - phase_start_s_ < options_.unclamp_time_s);
+  // Disconnecting, the drive follows the target at d_p = 0 while the clamp opens: the joints
+  // already move with the manifold when it lets go (taking over from freewheel at the opening,
+  // the joints' response lag let the manifold come into the coupler).
+  out.track_target = tracking(phase_);
+  out.freewheel = phase_ == Phase::Clamped;
   out.go_to_park = phase_ == Phase::Returning;
   out.stop = phase_ == Phase::Stopping || phase_ == Phase::Stopped;
   out.clamp_closed = clamp_closed_;

@@ -107,6 +107,10 @@ void Plant::reset(const JointArray& q_rad) noexcept {
   u_in_ = {};
 }
 
+void Plant::place(const JointArray& q_rad) noexcept {
+  for (std::size_t j = 0; j < kJoints; ++j) state_[j].q_rad = q_rad[j];
+}
+
 bool Plant::step(const JointArray& u, const JointArray& load_nm, double dt_s) noexcept {
   const double n = dt_s / kPlantStepS;
   const double steps = std::round(n);

@@ -637,7 +637,8 @@ ClearanceReport evaluate(const ArmCollisionModel& arm, const InstallationGeometr
   for (int i = 0; i < kArmPartCount; ++i) points_0[static_cast<std::size_t>(i)] = caps_0[static_cast<std::size_t>(i)].a_m;
   points_0[kArmPartCount] = caps_0[kArmPartCount - 1].b_m;
   Pair flng_pairs[kMaxGroupPairs], lngc_pairs[kMaxGroupPairs], no_go_pairs[kMaxGroupPairs];
-  int n_flng = 0, n_lngc = 0, n_no_go = 0;
+  Pair coupler_pipework_pair[1];
+  int n_flng = 0, n_lngc = 0, n_no_go = 0, n_coupler_pipework = 0;
   constexpr int kCoupler = static_cast<int>(ArmPart::Coupler);
   constexpr int kRiser = static_cast<int>(ArmPart::Riser);
   // Every part in [first, last) against the box: the arm's points moved once into its frame.
@@ -662,15 +663,20 @@ ClearanceReport evaluate(const ArmCollisionModel& arm, const InstallationGeometr
   for (Obstacle o : {Obstacle::FlngHull, Obstacle::FlngDeckEdge, Obstacle::FlngPedestal}) {
     add(flng_pairs, n_flng, o, kRiser + 1, kArmPartCount);
   }
-  for (Obstacle o : {Obstacle::LngcHull, Obstacle::LngcDeckEdge, Obstacle::ManifoldPipework}) {
+  for (Obstacle o : {Obstacle::LngcHull, Obstacle::LngcDeckEdge}) {
     add(lngc_pairs, n_lngc, o, kRiser, kArmPartCount);
   }
+  add(lngc_pairs, n_lngc, Obstacle::ManifoldPipework, kRiser, kCoupler);
   add(lngc_pairs, n_lngc, Obstacle::ManifoldFlange, kRiser, kCoupler);
+  // The coupler to the pipework apart: at flanging it is within the flange's depth of it by
+  // design (clearance_of_phase, monitored_clearance).
+  add(coupler_pipework_pair, n_coupler_pipework, Obstacle::ManifoldPipework, kCoupler, kArmPartCount);
   add(no_go_pairs, n_no_go, Obstacle::ManifoldNoGo, kRiser, kCoupler);
-  Best flng, lngc, arm_no_go;
+  Best flng, lngc, arm_no_go, coupler_pipework;
   minimize(flng_pairs, n_flng, installation, flng);
   minimize(lngc_pairs, n_lngc, installation, lngc);
   minimize(no_go_pairs, n_no_go, installation, arm_no_go);
+  minimize(coupler_pipework_pair, n_coupler_pipework, installation, coupler_pipework);
   const Capsule& coupler = caps_m[static_cast<std::size_t>(kCoupler)];
   const double coupler_flange =
       capsule_box_distance(coupler, installation.box(Obstacle::ManifoldFlange));
@@ -680,6 +686,7 @@ ClearanceReport evaluate(const ArmCollisionModel& arm, const InstallationGeometr
   ClearanceReport r;
   r.flng_m = flng.distance_m;
   r.lngc_m = lngc.distance_m;
+  r.coupler_pipework_m = coupler_pipework.distance_m;
   r.arm_no_go_m = arm_no_go.distance_m;
   r.coupler_flange_m = coupler_flange;
   r.coupler_no_go_m = coupler_no_go;
@@ -687,6 +694,7 @@ ClearanceReport evaluate(const ArmCollisionModel& arm, const InstallationGeometr
   Best* m = &flng;
   if (lngc.distance_m < m->distance_m) m = &lngc;
   if (arm_no_go.distance_m < m->distance_m) m = &arm_no_go;
+  if (coupler_pipework.distance_m < m->distance_m) m = &coupler_pipework;
   witness(caps_0, caps_m, installation, *m);
   r.minimum_m = m->distance_m;
   r.minimum_part = m->part;
@@ -712,6 +720,13 @@ double clearance_of_phase(const ClearanceReport& r, connect::Phase phase, bool l
     if (!leaving_no_go && r.coupler_no_go_m < c) c = r.coupler_no_go_m, *what = "manifold_no_go";
   }
   return c;
+}
+
+double monitored_clearance(const ClearanceReport& r, connect::Phase phase,
+                           bool leaving_no_go) noexcept {
+  const char* what = nullptr;
+  if (!connecting_phase(phase)) return clearance_of_phase(r, phase, leaving_no_go, &what);
+  return std::min({r.flng_m, r.lngc_m, r.arm_no_go_m});
 }
 
 }  // namespace mla::sim

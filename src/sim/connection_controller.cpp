@@ -44,13 +44,26 @@ class ConnectionController::Impl {
   void return_toward_park(const Eigen::Isometry3d& X_t_est, const kin::FlngAttitude& att_est);
   [[nodiscard]] Eigen::Vector3d way_point_in_front(const Eigen::Isometry3d& X_t_est) const;
   bool chase(const Eigen::Vector3d& way, double lead, const Eigen::Isometry3d& X_t_est,
-             const kin::FlngAttitude& att_est);
+             const kin::FlngAttitude& att_est,
+             double speed_m_s = std::numeric_limits<double>::infinity());
   void reset_drive(const std::array<otg::State, 4>& start, double t);
   void watch_following_error(double t, const std::array<otg::Sample, 4>& reference);
+  // The future manifold's samples at stop_at_ (t + span k / kStopSamples, k = 1..): true when
+  // the predictor gave them (stop_predicted_); the pose of sample k [R_0] and the attitude.
+  bool sample_future(double t, double span);
+  void future_manifold(int k, bool predicted, double t, const Eigen::Isometry3d& X_m_est,
+                       const kin::FlngAttitude& att_est, Eigen::Isometry3d& X,
+                       kin::FlngAttitude& att) const;
   [[nodiscard]] double stop_clearance(double t, double span, const JointDrive::FullStop& stop,
                                       const kin::JointReadings& q,
                                       const Eigen::Isometry3d& X_m_est,
                                       const kin::FlngAttitude& att_est);
+  [[nodiscard]] double track_clearance(double t, double span, const kin::JointReadings& q,
+                                       const Eigen::Isometry3d& X_m_est,
+                                       const kin::FlngAttitude& att_est);
+  // The arm follows the target or, on the deployment's path, the carrot (not a stop or the
+  // return).
+  [[nodiscard]] bool following() const noexcept;
   void watch_clearance(double t, connect::CycleInput& in, const Eigen::Isometry3d& X_m_est,
                        const kin::FlngAttitude& att_est);
   // The coupler within the plane at (1 - kDeployReach) d_p in front of the manifold X_0m [R_0].
@@ -75,15 +88,23 @@ class ConnectionController::Impl {
   std::array<double, 4> q_target_{};
   std::array<otg::Sample, 4> q_{};  // the encoders and the measured speeds
   std::array<otg::Sample, 4> last_reference_{};
-  bool freewheel_ = false;  // the last cycle's command was freewheel
+  bool freewheel_ = false;  // the last cycle's references were the arm's own (clamped)
+  bool servo_on_clamp_ = false;  // ... through the joint controllers (disconnecting)
   int freewheel_cycles_ = 0;
   // The clearance monitor (clearance.hpp): absent without the arm file's collision geometry.
   std::optional<ArmCollisionModel> collision_;
   InstallationGeometry installation_;
-  // How much of the clearance a stop begun now uses up [m] (watch_clearance), refreshed with
-  // every total-station sample; the clearance's closing speed [m/s] and the estimated
-  // manifold's velocity in R_0 [m/s] (both smoothed), and the previous sample's values.
-  double stop_distance_m_ = 0.0, closing_m_s_ = 0.0;
+  // How much of the clearance a stop begun now uses up and how much the present closing
+  // would use up over the stop's time [m] (watch_clearance), refreshed with every
+  // total-station sample; the clearance's closing speed [m/s] and the estimated manifold's
+  // velocity in R_0 [m/s] (both smoothed), and the previous sample's values.
+  double stop_distance_m_ = 0.0, closing_distance_m_ = 0.0, closing_m_s_ = 0.0;
+  // The deployment's speed limit along its leg [m/s] (speed and separation monitoring,
+  // deploy_toward): the clearance above the warning level covered in the stop's time span_s_
+  // [s] (watch_clearance); and the carrot's position along the leg [m] (chase).
+  double deploy_speed_m_s_ = std::numeric_limits<double>::infinity(), span_s_ = 0.0;
+  double carrot_along_m_ = 0.0;
+  Eigen::Vector3d carrot_from_target_ = Eigen::Vector3d::Zero();  // the last carrot, R_0 [m]
   double clearance_prev_m_ = std::numeric_limits<double>::infinity();
   Eigen::Vector3d manifold_velocity_ = Eigen::Vector3d::Zero(), manifold_prev_p_;
   double manifold_prev_t_ = -1.0;
@@ -217,7 +238,9 @@ ControllerCycle ConnectionController::Impl::cycle(const ControllerInput& input) 
   ControllerCycle c;
   c.joints = drive(k_, t, out, X_t_est, att_est);
   count(out);
-  c.status = {out, procedure_.target_distance(), q_target_, leaving_no_go_, deployed_, sensors_, true};
+  c.status = {out,      procedure_.target_distance(), q_target_,         leaving_no_go_,
+              deployed_, sensors_,                   true,               in.clearance_m,
+              in.clearance_stop_distance_m, in.clearance_closing_m};
   ++k_;
   return c;
 }
@@ -289,6 +312,10 @@ connect::CycleInput ConnectionController::Impl::procedure_input(
   in.drive_fault = drive_fault_;
   drive_fault_ = false;
   watch_clearance(t, in, X_m_est, att_est);
+  deploy_speed_m_s_ =
+      std::isfinite(in.clearance_m) && span_s_ > 0.0
+          ? std::max(0.0, in.clearance_m - procedure_.options().clearance_warning_m) / span_s_
+          : std::numeric_limits<double>::infinity();
   in.command = input.command;
   return in;
 }
@@ -348,25 +375,37 @@ void ConnectionController::Impl::reset_drive(const std::array<otg::State, 4>& st
 }
 
 // The joints' command for this cycle: the drive's references (stop, park, or following the
-// target) through the joint controllers; in freewheel (clamped: the hydraulics compliant, the
-// arm follows the manifold passively) the last references, the valves centred.
+// target) through the joint controllers. Clamped, the arm goes where the manifold takes it, and
+// the references are its own measured motion: in freewheel (the hydraulics compliant) with the
+// valves centred; disconnecting, until the clamp opens, through the joint controllers, so that
+// they already move the joints with the manifold when it lets go (bumpless: following the
+// estimated target instead, the servo would push against the clamp and lunge at the opening).
 JointCommand ConnectionController::Impl::drive(long k, double t, const connect::CycleOutput& out,
                                                const Eigen::Isometry3d& X_t_est,
                                                const kin::FlngAttitude& att_est) {
-  if (out.freewheel) {
+  std::array<double, 4> encoders{};
+  for (int j = 0; j < 4; ++j) encoders[j] = q_[j].p;
+  if (out.freewheel || out.clamp_closed) {
+    std::array<otg::Sample, 4> own{};
+    for (int j = 0; j < 4; ++j) own[j] = {q_[j].p, q_[j].v, 0.0, 0.0};
     JointCommand c;
-    for (int j = 0; j < 4; ++j) c.reference[j] = {q_[j].p, q_[j].v, 0.0, 0.0};
-    last_reference_ = c.reference;
+    if (out.freewheel) {
+      c.reference = own;
+    } else {
+      c = commander_->command(own, encoders);
+    }
+    last_reference_ = own;
     freewheel_ = true;
+    servo_on_clamp_ = !out.freewheel;
     return c;
   }
-  if (freewheel_) {  // the drive and the joints take over from the passive state
+  if (freewheel_) {  // the drive takes over from the passive state (the joints from centred valves)
     std::array<otg::State, 4> s{};
-    std::array<double, 4> encoders{};
-    for (int j = 0; j < 4; ++j) s[j] = {q_[j].p, q_[j].v, 0.0}, encoders[j] = q_[j].p;
+    for (int j = 0; j < 4; ++j) s[j] = {q_[j].p, q_[j].v, 0.0};
     reset_drive(s, t);
-    commander_->reset(encoders);
+    if (!servo_on_clamp_) commander_->reset(encoders);
     freewheel_ = false;
+    servo_on_clamp_ = false;
   }
   if (out.stop) {
     drive_.stop();
@@ -394,10 +433,14 @@ JointCommand ConnectionController::Impl::drive(long k, double t, const connect::
     drive_fault_ = true;
   }
   last_reference_ = cycle.reference;
-  std::array<double, 4> encoders{};
-  for (int j = 0; j < 4; ++j) encoders[j] = q_[j].p;
   return commander_->command(cycle.reference, encoders);
 }
+bool ConnectionController::Impl::following() const noexcept {
+  using connect::Phase;
+  return phase_ == Phase::Deploying || phase_ == Phase::Pursuit || phase_ == Phase::Approach ||
+         phase_ == Phase::Flanging || phase_ == Phase::Disconnecting;
+}
+
 bool ConnectionController::Impl::backing_out(const Eigen::Isometry3d& X_0m) const noexcept {
   const double d_p = sc_.procedure.pursuit_distance_m;
   return coupler_prev_.y() - X_0m.translation().y() < (1.0 - kDeployReach) * d_p;
@@ -408,14 +451,34 @@ bool ConnectionController::Impl::backing_out(const Eigen::Isometry3d& X_0m) cons
 // to where the drive's full stop brings it (straight in joint space); held (stopped), it stays.
 // The manifold moves as the scenario's future says (the oracle's true motion, or the
 // predictor's), and without one, on at the estimated velocity.
+bool ConnectionController::Impl::sample_future(double t, double span) {
+  for (int k = 0; k < kStopSamples; ++k) stop_at_[k] = t + span * (k + 1) / kStopSamples;
+  return prediction_ && prediction_->predict(stop_at_, stop_predicted_);
+}
+
+void ConnectionController::Impl::future_manifold(int k, bool predicted, double t,
+                                                 const Eigen::Isometry3d& X_m_est,
+                                                 const kin::FlngAttitude& att_est,
+                                                 Eigen::Isometry3d& X, kin::FlngAttitude& att) const {
+  X = X_m_est;
+  att = att_est;
+  if (predicted) {
+    X = pose_from_vector(stop_predicted_[static_cast<std::size_t>(k)]);
+  } else if (oracle_) {
+    const ManifoldSample f = oracle_->at(stop_at_[k]);
+    X = f.X_0m;
+    att = f.attitude;
+  } else {
+    X.translation() += manifold_velocity_ * (stop_at_[k] - t);
+  }
+}
+
 double ConnectionController::Impl::stop_clearance(double t, double span, const JointDrive::FullStop& stop,
                                      const kin::JointReadings& q,
                                      const Eigen::Isometry3d& X_m_est,
                                      const kin::FlngAttitude& att_est) {
   const bool held = phase_ == connect::Phase::Stopped;
-  for (int k = 0; k < kStopSamples; ++k) stop_at_[k] = t + span * (k + 1) / kStopSamples;
-  const bool predicted = prediction_ && prediction_->predict(stop_at_, stop_predicted_);
-  const char* what = nullptr;
+  const bool predicted = sample_future(t, span);
   double smallest = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kStopSamples; ++k) {
     const double s = static_cast<double>(k + 1) / kStopSamples;
@@ -426,39 +489,70 @@ double ConnectionController::Impl::stop_clearance(double t, double span, const J
         qk[a] = q[a] + s * (stop.positions[j] - q[a]);
       }
     }
-    Eigen::Isometry3d X = X_m_est;
-    kin::FlngAttitude att = att_est;
-    if (predicted) {
-      X = pose_from_vector(stop_predicted_[static_cast<std::size_t>(k)]);
-    } else if (oracle_) {
-      const ManifoldSample f = oracle_->at(stop_at_[k]);
-      X = f.X_0m;
-      att = f.attitude;
-    } else {
-      X.translation() += manifold_velocity_ * (stop_at_[k] - t);
+    Eigen::Isometry3d X;
+    kin::FlngAttitude att;
+    future_manifold(k, predicted, t, X_m_est, att_est, X, att);
+    smallest = std::min(smallest, monitored_clearance(evaluate(*collision_, installation_, qk, att, X), phase_, leaving_no_go_));
+  }
+  return smallest;
+}
+
+// The clearance the arm keeps over the span [s] if it goes on as it does: following the
+// target, or on the deployment's path the carrot (which moves with the target), where the
+// manifold will be (the scenario's future, as stop_clearance), with its present joint-space
+// following error held. The arm's shape changes as it follows the manifold (the outboard arm
+// over the LNGC's rail as the manifold heaves): a closing that the following itself will undo
+// is not a danger; a target or a path that leads the arm into an obstacle, or an arm that falls
+// behind, is.
+double ConnectionController::Impl::track_clearance(double t, double span, const kin::JointReadings& q,
+                                                   const Eigen::Isometry3d& X_m_est,
+                                                   const kin::FlngAttitude& att_est) {
+  const bool on_path = phase_ == connect::Phase::Deploying && deploy_stage_ < kDeployStages &&
+                       sc_.deployment == ConnectionScenario::Deployment::SafePath;
+  const Eigen::Vector3d offset = on_path ? carrot_from_target_ : Eigen::Vector3d::Zero();
+  // The point followed now, whose IK the joints' error is taken against.
+  Eigen::Isometry3d followed = kin::target_in_front_of_manifold(X_m_est, procedure_.target_distance());
+  followed.translation() += offset;
+  const kin::IkResult now = kin::inverse_kinematics(model_, followed, att_est);
+  if (!now.ok()) return monitored_clearance(evaluate(*collision_, installation_, q, att_est, X_m_est), phase_, leaving_no_go_);
+  const bool predicted = sample_future(t, span);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kStopSamples; ++k) {
+    Eigen::Isometry3d X;
+    kin::FlngAttitude att;
+    future_manifold(k, predicted, t, X_m_est, att_est, X, att);
+    Eigen::Isometry3d X_f = kin::target_in_front_of_manifold(X, procedure_.target_distance_at(stop_at_[k]));
+    X_f.translation() += offset;
+    const kin::IkResult ik = kin::inverse_kinematics(model_, X_f, att);
+    kin::JointReadings qk = q;
+    if (ik.ok()) {
+      for (int j = 0; j < 4; ++j) {
+        const int a = kin::kActuatedJoints[j];
+        qk[a] = ik.physical().readings[a] + (q[a] - now.physical().readings[a]);
+      }
     }
-    smallest = std::min(smallest, clearance_of_phase(evaluate(*collision_, installation_, qk, att, X), phase_, leaving_no_go_, &what));
+    smallest = std::min(smallest, monitored_clearance(evaluate(*collision_, installation_, qk, att, X), phase_, leaving_no_go_));
   }
   return smallest;
 }
 
 // The clearance monitor, on what the controller knows (the encoders, the estimated manifold and
-// attitude): the phase's clearance now, and how much of it a stop begun now uses up, refreshed
-// with every total-station sample: the larger of the stop followed against the manifold's
-// future (stop_clearance) and the clearance's closing speed now (smoothed) held over the stop.
-// The first sees a stopped arm the manifold will come at; the second an arm that closes on an
-// obstacle faster than the future's sampling shows, and a manifold that moves faster than a
-// retreat can outrun once the arm has stopped.
+// attitude): the phase's clearance now and, refreshed with every total-station sample, how
+// much of it a stop begun now uses up (the stop followed against the manifold's future:
+// stop_clearance) and how much the present closing would (the clearance's closing speed,
+// smoothed, held over the stop's time). The first sees a stopped arm the manifold will come
+// at; the second an arm that closes on an obstacle, which a tracking arm near a moving
+// manifold does not, and a manifold that moves faster than a retreat can outrun once the arm
+// has stopped.
 void ConnectionController::Impl::watch_clearance(double t, connect::CycleInput& in,
                                     const Eigen::Isometry3d& X_m_est,
                                     const kin::FlngAttitude& att_est) {
   if (!collision_) return;
   kin::JointReadings q = readings_;
   for (int j = 0; j < 4; ++j) q[kin::kActuatedJoints[j]] = q_[j].p;
-  const char* what = nullptr;
   const ClearanceReport now = evaluate(*collision_, installation_, q, att_est, X_m_est);
   leaving_no_go_ = connecting_phase(phase_) || (leaving_no_go_ && backing_out(X_m_est));
-  const double c = clearance_of_phase(now, phase_, leaving_no_go_, &what);
+  const double c = monitored_clearance(now, phase_, leaving_no_go_);
   in.clearance_m = c;
   if (estimates_.total_station_updated()) {
     const Eigen::Vector3d p = X_m_est.translation();
@@ -478,10 +572,14 @@ void ConnectionController::Impl::watch_clearance(double t, connect::CycleInput& 
     const JointDrive::FullStop stop = drive_.full_stop();
     const double span = commander_->response_lag_s() +
                         (phase_ == connect::Phase::Stopped ? kRetreatStartS : stop.time_s);
-    stop_distance_m_ = std::max(
-        {0.0, c - stop_clearance(t, span, stop, q, X_m_est, att_est), closing_m_s_ * span});
+    span_s_ = span;
+    stop_distance_m_ = std::max(0.0, c - stop_clearance(t, span, stop, q, X_m_est, att_est));
+    closing_distance_m_ =
+        std::max(0.0, following() ? c - track_clearance(t, span, q, X_m_est, att_est)
+                                  : closing_m_s_ * span);
   }
   in.clearance_stop_distance_m = stop_distance_m_;
+  in.clearance_closing_m = closing_distance_m_;
 }
 
 // The encoders against the last cycle's references: the monitor that makes a joint that no
@@ -544,12 +642,16 @@ void ConnectionController::Impl::follow_target(long k, double t, const Eigen::Is
 // carrot kDeployLead d_p ahead of the coupler on the way down, kFinalLead d_p on the last leg
 // (so that the arm arrives slowly enough to stop at the target, not beyond it): every
 // generator plans to stop at the carrot, so the coupler keeps to the path within a corridor and
-// at a speed the joints can brake.
+// at a speed the joints can brake. Near an obstacle the carrot moves along the leg no faster
+// than the clearance above the warning level can be covered in a stop's time (speed and
+// separation monitoring): the arm slows down as it comes closer, and so does its stop, rather
+// than run into the clearance alarm.
 void ConnectionController::Impl::deploy_toward(const Eigen::Isometry3d& X_t_est, const kin::FlngAttitude& att_est) {
   const Eigen::Vector3d way =
       deploy_stage_ == 0 ? way_point_in_front(X_t_est) : Eigen::Vector3d(X_t_est.translation());
   if (!leg_started_) start_leg(X_t_est);
-  if (chase(way, deploy_stage_ == 0 ? kDeployLead : kFinalLead, X_t_est, att_est)) {
+  if (chase(way, deploy_stage_ == 0 ? kDeployLead : kFinalLead, X_t_est, att_est,
+            deploy_speed_m_s_)) {
     ++deploy_stage_;
     leg_started_ = false;
   }
@@ -559,6 +661,7 @@ void ConnectionController::Impl::deploy_toward(const Eigen::Isometry3d& X_t_est,
 void ConnectionController::Impl::start_leg(const Eigen::Isometry3d& X_t_est) {
   leg_start_from_target_ = coupler_prev_ - X_t_est.translation();
   leg_started_ = true;
+  carrot_along_m_ = 0.0;
 }
 
 // The return to the parking pose, the deployment's path backwards: a coupler inside the plane
@@ -601,10 +704,11 @@ Eigen::Vector3d ConnectionController::Impl::way_point_in_front(const Eigen::Isom
 
 // Set-points toward the carrot: on the leg's straight line from its start to `way` [R_0, m],
 // `lead` d_p beyond the coupler's projection on it (a coupler off the line is pulled back to
-// it), in the target's orientation. True once the coupler is within kDeployReach d_p of
-// `way`. An unreachable carrot keeps the previous set-points (counted).
+// it), and advancing along the line by at most `speed_m_s` per second, in the target's
+// orientation. True once the coupler is within kDeployReach d_p of `way`. An unreachable
+// carrot keeps the previous set-points (counted).
 bool ConnectionController::Impl::chase(const Eigen::Vector3d& way, double lead, const Eigen::Isometry3d& X_t_est,
-                          const kin::FlngAttitude& att_est) {
+                          const kin::FlngAttitude& att_est, double speed_m_s) {
   const double d_p = sc_.procedure.pursuit_distance_m;
   const Eigen::Vector3d& c = coupler_prev_;
   const Eigen::Vector3d to_way = way - c;
@@ -617,8 +721,10 @@ bool ConnectionController::Impl::chase(const Eigen::Vector3d& way, double lead, 
   } else {
     const Eigen::Vector3d u = line / length;
     const double along = std::clamp((c - start).dot(u), 0.0, length);
-    carrot.translation() = start + std::min(along + lead * d_p, length) * u;
+    carrot_along_m_ = std::min({along + lead * d_p, length, carrot_along_m_ + speed_m_s * te_});
+    carrot.translation() = start + carrot_along_m_ * u;
   }
+  carrot_from_target_ = carrot.translation() - X_t_est.translation();
   const kin::IkResult ik = kin::inverse_kinematics(model_, carrot, att_est);
   if (ik.ok()) {
     JointValues q{};

@@ -136,11 +136,16 @@ void ConnectionPlant::Impl::apply(double t, const ControllerCycle& c) {
   ready_to_flange_ = out.ready_to_flange;
   deployed_ = c.status.deployed;
   const ManifoldSample truth = motion_.at(t);
-  if (out.freewheel) {
+  // Clamped, the coupler goes where the manifold takes it: passive in freewheel, and with the
+  // drive engaged before the clamp opens (disconnecting), the joints' drive runs under its
+  // command while the clamp holds them on the manifold.
+  if (out.freewheel || out.clamp_closed) {
     const kin::IkResult ik = kin::inverse_kinematics(model_, truth.X_0m, truth.attitude);
     if (ik.ok()) {
       for (int j = 0; j < 4; ++j) angles_[j] = ik.physical().readings[kin::kActuatedJoints[j]];
     }
+  }
+  if (out.freewheel) {
     freewheel_ = true;
   } else {
     if (freewheel_) {  // the joints take over from the passive state
@@ -148,7 +153,11 @@ void ConnectionPlant::Impl::apply(double t, const ControllerCycle& c) {
       freewheel_ = false;
     }
     joints_->step(c.joints, te_);
-    angles_ = joints_->angles_rad();
+    if (out.clamp_closed) {
+      joints_->hold_at(angles_);
+    } else {
+      angles_ = joints_->angles_rad();
+    }
   }
   recorder_.record(t, c, truth.X_0m, truth.attitude, angles_);
 }

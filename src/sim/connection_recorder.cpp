@@ -89,6 +89,9 @@ void ConnectionRecorder::record_errors(double t, const ControllerCycle& c, const
     series.q_ref[j].push_back(out.freewheel ? angles_[j] : c.joints.reference[j].p);
     series.q[j].push_back(angles_[j]);
   }
+  series.clearance_estimate_m.push_back(c.status.clearance_estimate_m);
+  series.clearance_stop_distance_m.push_back(c.status.clearance_stop_distance_m);
+  series.clearance_closing_m.push_back(c.status.clearance_closing_m);
   series.coupler_p0.push_back({coupler.x(), coupler.y(), coupler.z()});
   const Eigen::Vector3d pm = X_0m.translation();
   series.manifold_p0.push_back({pm.x(), pm.y(), pm.z()});

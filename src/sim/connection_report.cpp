@@ -394,7 +394,8 @@ std::vector<std::filesystem::path> write_connection_outputs(const ConnectionResu
     }
     out << ",coupler_x_m,coupler_y_m,coupler_z_m,manifold_x_m,manifold_y_m,manifold_z_m,clearance_m"
            ",manifold_roll_rad,manifold_pitch_rad,manifold_yaw_rad,flng_roll_rad,flng_pitch_rad,"
-           "flng_yaw_rad,alarm_cause,total_station_status,imu_status,encoders_status\n";
+           "flng_yaw_rad,alarm_cause,total_station_status,imu_status,encoders_status,"
+           "clearance_estimate_m,clearance_stop_distance_m,clearance_closing_m\n";
     out.precision(10);
     const ConnectionSeries& s = r.series;
     for (std::size_t i = 0; i < s.t.size(); ++i) {
@@ -414,7 +415,8 @@ std::vector<std::filesystem::path> write_connection_outputs(const ConnectionResu
         out << ',' << (status[i] < 0 ? "unknown"
                                      : connect::to_string(static_cast<connect::SensorStatus>(status[i])));
       }
-      out << '\n';
+      out << ',' << s.clearance_estimate_m[i] << ',' << s.clearance_stop_distance_m[i] << ','
+          << s.clearance_closing_m[i] << '\n';
     }
     written.push_back(path);
   }

@@ -121,6 +121,16 @@ void HydraulicJointPlant::reset(const std::array<double, kArmActuatedJoints>& an
   encoders_[3] = gamma_rad_;
 }
 
+void HydraulicJointPlant::hold_at(const std::array<double, kArmActuatedJoints>& angles_rad) noexcept {
+  joint::JointArray q{};
+  for (std::size_t j = 0; j < joint::kJoints; ++j) q[j] = angles_rad[j];
+  plant_.place(q);
+  gamma_rad_ = angles_rad[3];
+  const joint::JointArray e = plant_.read_encoders();
+  for (std::size_t j = 0; j < joint::kJoints; ++j) encoders_[j] = e[j];
+  encoders_[3] = gamma_rad_;
+}
+
 void HydraulicJointPlant::step(const JointCommand& command, double dt_s) noexcept {
   joint::JointArray u{}, q{}, qd{};
   for (std::size_t j = 0; j < joint::kJoints; ++j) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "../alloc_counter.hpp"
@@ -70,7 +71,9 @@ TEST(Procedure, FullConnectionAndDisconnectionSequence) {
   EXPECT_FALSE(h.out.track_target);
   EXPECT_NEAR(h.out.target_distance_m, 0.0, 1e-12);
   EXPECT_EQ(h.step(Command::Disconnect).phase, Phase::Disconnecting);
-  EXPECT_TRUE(h.out.freewheel);  // the coupler opens first
+  EXPECT_FALSE(h.out.freewheel);  // the drive follows the manifold while the coupler opens
+  EXPECT_TRUE(h.out.track_target);
+  EXPECT_TRUE(h.out.clamp_closed);
   h.run_until(Phase::Returning, 120.0);
   EXPECT_FALSE(h.out.clamp_closed);
   EXPECT_TRUE(h.out.go_to_park);
@@ -111,6 +114,7 @@ void drive_to(Harness& h, Phase target) {
     if (target == Phase::Disconnecting) {
       h.run_until(Phase::Clamped);
       h.step(Command::Disconnect);
+      while (h.out.clamp_closed) h.step();  // the clamp open: the arm moves by itself
     }
   }
 }
@@ -210,15 +214,16 @@ TEST(Procedure, StagedEnvelopeAlarms) {
   EXPECT_EQ(s.step().phase, Phase::Stopping);
 }
 
-// Clearance: warning within clearance_warning_m of the stop distance, stop within
-// clearance_stop_m of it (the stop ends before contact), a retreat to park when the manifold
-// comes at the stopped arm, only warnings while returning.
-TEST(Procedure, StagedClearanceAlarmsAndTheRetreat) {
-  ProcedureOptions stops;  // full-scale defaults: warning 0.3 m, stop 0.1 m over the stop distance
-  stops.clearance_stops = true;
-  Harness h(stops);
+// Clearance, on the arm's closing relative to its surroundings: a warning within
+// clearance_warning_m of what the closing would use up over a stop, the stop level within
+// clearance_stop_m of it; there the arm stops when the stop ends clear, and otherwise retreats
+// to park at once; a stopped arm retreats when the manifold comes at it; only warnings while
+// returning.
+TEST(Procedure, StagedClearanceAlarmsTheStopAndTheRetreat) {
+  Harness h;  // the defaults: warning 0.3 m, stop 0.1 m over the closing; stops and retreats on
   h.step(Command::Deploy);
-  h.in.clearance_stop_distance_m = 0.5;
+  h.in.clearance_closing_m = 0.5;
+  h.in.clearance_stop_distance_m = 0.2;  // a stop begun now would leave 0.39 m of 0.59 m
   h.in.clearance_m = 0.81;  // > 0.5 + 0.3: clear
   EXPECT_EQ(h.step().alarms[static_cast<int>(AlarmCause::Clearance)].level, Alarm::None);
   h.in.clearance_m = 0.7;  // within the warning level (0.8 m)
@@ -228,7 +233,7 @@ TEST(Procedure, StagedClearanceAlarmsAndTheRetreat) {
   EXPECT_EQ(cw.value, 0.7);
   EXPECT_DOUBLE_EQ(cw.threshold, 0.8);
   EXPECT_EQ(h.procedure.phase(), Phase::Deploying);
-  h.in.clearance_m = 0.59;  // within the stop level (0.6 m): stop while 0.09 m remain
+  h.in.clearance_m = 0.59;  // within the stop level (0.6 m); the stop ends 0.39 m clear: stop
   const CycleOutput s = h.step();
   EXPECT_EQ(s.alarm, Alarm::Stop);
   EXPECT_EQ(s.alarm_cause, AlarmCause::Clearance);
@@ -240,8 +245,11 @@ TEST(Procedure, StagedClearanceAlarmsAndTheRetreat) {
   h.run_until(Phase::Stopped);
   h.step();
   EXPECT_EQ(h.procedure.phase(), Phase::Stopped);
-  // The stopped arm: the manifold comes at it -> retreat to park, warnings only on the way.
-  h.in.clearance_m = 0.55;
+  // The stopped arm: the manifold comes at it (within the larger reach, 0.5 m, plus the stop
+  // level) -> retreat to park, warnings only on the way.
+  h.in.clearance_m = 0.61;
+  EXPECT_EQ(h.step().phase, Phase::Stopped);
+  h.in.clearance_m = 0.59;
   const CycleOutput r = h.step();
   EXPECT_EQ(r.phase, Phase::Returning);
   EXPECT_TRUE(r.go_to_park);
@@ -253,13 +261,48 @@ TEST(Procedure, StagedClearanceAlarmsAndTheRetreat) {
   EXPECT_EQ(rr.alarms[static_cast<int>(AlarmCause::Clearance)].level, Alarm::Warning);
   h.in.at_park = true;
   EXPECT_EQ(h.step().phase, Phase::Parked);
-  // Without clearance stops (the default) the stop level warns, with its threshold; a stopped
-  // arm (here by the joint-margin alarm) still retreats when the manifold comes at it
-  // (clearance_retreats, the default), and stays where it is without it, after the operator's
-  // emergency stop, and with a stale sensor.
-  Harness warn(ProcedureOptions{});
+
+  // Near a moving manifold a stop would not end clear (the stop uses up more than the
+  // clearance less the stop level): the arm retreats at once instead; a tracking arm that
+  // does not close keeps going, whatever a stop would leave.
+  Harness near;
+  near.step(Command::Deploy);
+  near.in.clearance_stop_distance_m = 0.55;
+  near.in.clearance_closing_m = 0.0;
+  near.in.clearance_m = 0.4;  // a stop would end inside, but the arm is not closing: no alarm
+  EXPECT_EQ(near.step().alarms[static_cast<int>(AlarmCause::Clearance)].level, Alarm::None);
+  EXPECT_EQ(near.procedure.phase(), Phase::Deploying);
+  near.in.clearance_closing_m = 0.35;
+  const CycleOutput nr = near.step();  // 0.4 <= 0.35 + 0.1, and 0.4 - 0.55 < 0.1: retreat
+  EXPECT_EQ(nr.alarms[static_cast<int>(AlarmCause::Clearance)].level, Alarm::Stop);
+  EXPECT_EQ(nr.phase, Phase::Returning);
+  EXPECT_TRUE(nr.go_to_park);
+  EXPECT_STREQ(nr.reason, "retreat: the clearance closes and no stop would end clear");
+  // Where the retreat is not allowed (clearance_retreats off, a stale sensor) the arm stops.
+  const auto acts = [](const ProcedureOptions& o, bool stale) {
+    Harness p(o);
+    p.step(Command::Deploy);
+    if (stale) p.in.sensors[1] = SensorStatus::Stale;  // the IMU: a stop alarm of its own too
+    p.in.clearance_stop_distance_m = 0.55;
+    p.in.clearance_closing_m = 0.35;
+    p.in.clearance_m = 0.4;
+    return p.step().phase;
+  };
+  ProcedureOptions no_retreat;
+  no_retreat.clearance_retreats = false;
+  EXPECT_EQ(acts(no_retreat, false), Phase::Stopping);
+  EXPECT_EQ(acts(ProcedureOptions{}, true), Phase::Stopping);
+  EXPECT_EQ(acts(ProcedureOptions{}, false), Phase::Returning);
+
+  // Without clearance stops the stop level warns, with its threshold; a stopped arm (here by
+  // the joint-margin alarm) still retreats when the manifold comes at it (clearance_retreats),
+  // and stays where it is without it, after the operator's emergency stop, and with a stale
+  // sensor.
+  ProcedureOptions warn_only;
+  warn_only.clearance_stops = false;
+  Harness warn(warn_only);
   warn.step(Command::Deploy);
-  warn.in.clearance_stop_distance_m = 0.5;
+  warn.in.clearance_closing_m = 0.5;
   warn.in.clearance_m = 0.59;
   const CycleOutput ws = warn.step();
   EXPECT_EQ(ws.alarm, Alarm::Warning);
@@ -297,12 +340,62 @@ TEST(Procedure, StagedClearanceAlarmsAndTheRetreat) {
     EXPECT_EQ(out.alarms[static_cast<int>(AlarmCause::Clearance)].level, Alarm::Warning);
     return out.phase == Phase::Stopped;
   };
-  ProcedureOptions no_retreat;
-  no_retreat.clearance_retreats = false;
   EXPECT_TRUE(stays_stopped(no_retreat, false, false));
   EXPECT_TRUE(stays_stopped(ProcedureOptions{}, true, false));
   EXPECT_TRUE(stays_stopped(ProcedureOptions{}, false, true));
   EXPECT_FALSE(stays_stopped(ProcedureOptions{}, false, false));
+}
+
+// Disconnecting, the drive follows the manifold while the clamp opens (no freewheel); a stop
+// asked for while the clamp is still closed returns the arm to freewheel, clamped, and the
+// emergency stop then requests the release.
+TEST(Procedure, TheDisconnectionEngagesTheDriveBeforeTheClampOpens) {
+  const auto clamped = [] {
+    auto h = std::make_unique<Harness>();
+    h->step(Command::Deploy);
+    h->in.coupler_error_m = 0.0;
+    h->run_until(Phase::Pursuit);
+    h->step(Command::Approach);
+    while (!h->out.ready_to_flange && h->t < 200.0) h->step();
+    h->step(Command::Flange);
+    h->run_until(Phase::Clamped);
+    return h;
+  };
+  auto h = clamped();
+  EXPECT_TRUE(h->out.freewheel);
+  const CycleOutput d = h->step(Command::Disconnect);
+  EXPECT_EQ(d.phase, Phase::Disconnecting);
+  EXPECT_TRUE(d.track_target);
+  EXPECT_FALSE(d.freewheel);
+  EXPECT_TRUE(d.clamp_closed);
+  EXPECT_DOUBLE_EQ(d.target_distance_m, 0.0);
+  const CycleOutput refused = h->step(Command::Stop);
+  EXPECT_TRUE(refused.command_refused);
+  h->in.joint_margin_rad = 0.01;  // a stop level while the clamp is closed: back to freewheel
+  const CycleOutput back = h->step();
+  EXPECT_EQ(back.phase, Phase::Clamped);
+  EXPECT_TRUE(back.freewheel);
+  EXPECT_TRUE(back.clamp_closed);
+  EXPECT_STREQ(back.reason, "stop while the clamp is closed: back to freewheel, clamped");
+  h->in.joint_margin_rad = 1.0;
+  // The whole disconnection: the clamp opens after unclamp_time_s, then d_p grows.
+  h = clamped();
+  h->step(Command::Disconnect);
+  while (h->out.clamp_closed && h->t < 400.0) {
+    EXPECT_TRUE(h->out.track_target);
+    EXPECT_FALSE(h->out.freewheel);
+    h->step();
+  }
+  EXPECT_EQ(h->out.phase, Phase::Disconnecting);
+  h->run_until(Phase::Returning);
+  // The emergency stop while the clamp is closed releases the coupler.
+  h = clamped();
+  h->step(Command::Disconnect);
+  const CycleOutput e = h->step(Command::EmergencyStop);
+  EXPECT_TRUE(e.release_request);
+  EXPECT_FALSE(e.clamp_closed);
+  EXPECT_EQ(e.phase, Phase::Stopping);
+  EXPECT_EQ(e.alarms[static_cast<int>(AlarmCause::EmergencyStop)].level, Alarm::EmergencyRelease);
 }
 
 TEST(Procedure, EveryAlarmNamesItsCauseValueAndThreshold) {

@@ -17,7 +17,7 @@ if(MLA_BUILD_APPS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/hmi/hmi_test.mjs)
                      --out ${CMAKE_CURRENT_BINARY_DIR}/browser --case ${case})
     # Alone (RUN_SERIAL): a browser rendering in software takes most of a core, and beside the
     # other tests it would starve the controller's real-time loop.
-    set_tests_properties(hmi_browser_${case} PROPERTIES TIMEOUT 600 LABELS "hmi;hil"
+    set_tests_properties(hmi_browser_${case} PROPERTIES TIMEOUT 600 LABELS "hmi;hil;browser"
                          RUN_SERIAL TRUE ENVIRONMENT "MLA_HIL_TIME_SCALE=${MLA_HIL_TIME_SCALE}")
   endforeach()
 endif()

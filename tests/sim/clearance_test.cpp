@@ -365,7 +365,8 @@ TEST(Clearance, EvaluateEqualsEveryPairAndDoesNotAllocate) {
       X_0m.rotate(Eigen::AngleAxisd(rng.uniform(-3, 3) * kDeg, Vector3d::UnitX()));
       const ClearanceReport r = evaluate(model, inst, q, att, X_0m);
       const auto caps = model.capsules(q, att);
-      double flng = kInf, lngc = kInf, arm_no_go = kInf, flange = kInf, no_go = kInf;
+      double flng = kInf, lngc = kInf, arm_no_go = kInf, flange = kInf, no_go = kInf,
+             pipework = kInf;
       for (int i = 0; i < kArmPartCount; ++i) {
         for (int o = 0; o < kObstacleCount; ++o) {
           if (!inst.present[static_cast<std::size_t>(o)]) continue;
@@ -382,6 +383,8 @@ TEST(Clearance, EvaluateEqualsEveryPairAndDoesNotAllocate) {
             (coupler ? no_go : arm_no_go) = std::min(coupler ? no_go : arm_no_go, d);
           } else if (obs == Obstacle::ManifoldFlange && coupler) {
             flange = std::min(flange, d);
+          } else if (obs == Obstacle::ManifoldPipework && coupler) {
+            pipework = std::min(pipework, d);
           } else {
             lngc = std::min(lngc, d);
           }
@@ -392,7 +395,8 @@ TEST(Clearance, EvaluateEqualsEveryPairAndDoesNotAllocate) {
       EXPECT_NEAR(r.arm_no_go_m, arm_no_go, 1e-9) << k;
       EXPECT_NEAR(r.coupler_flange_m, flange, 1e-9) << k;
       EXPECT_NEAR(r.coupler_no_go_m, no_go, 1e-9) << k;
-      EXPECT_NEAR(r.minimum_m, std::min({flng, lngc, arm_no_go}), 1e-9) << k;
+      EXPECT_NEAR(r.coupler_pipework_m, pipework, 1e-9) << k;
+      EXPECT_NEAR(r.minimum_m, std::min({flng, lngc, arm_no_go, pipework}), 1e-9) << k;
       EXPECT_NEAR((r.minimum_arm_point_0_m - r.minimum_obstacle_point_0_m).norm(),
                   std::abs(r.minimum_m), 1e-9)
           << k;

@@ -378,28 +378,47 @@ TEST(ConnectionReport, SelfContainedPageWithItsFigures) {
 namespace mla::sim {
 namespace {
 
-// The clearance in the loop: recorded every cycle (the run's smallest, where, per phase), and,
-// with clearance stops on, a stop before the coupler reaches the LNGC's rail, then the retreat
-// of the stopped arm as the LNGC heaves toward it, jerk-limited (no limit violation).
+// The clearance in the loop: recorded every cycle (the run's smallest, where, per phase), with
+// the controller's own view (its estimate, the stop distance, the closing) beside it. The
+// default monitor lets the sine experiment connect without a clearance stop (the deployment
+// slows down near the manifold instead, and the tracking arm's closing is judged on where the
+// target takes it). On the reference sea, where the joints cannot follow, it stops the arm
+// while the stop still ends clear, then retreats the stopped arm as the LNGC heaves toward it,
+// jerk-limited (no limit violation).
 TEST(Connection, TheClearanceMonitorStopsAndRetreats) {
-  ConnectionScenario s = builtin_connection_scenario("dcma-sine");
-  const ConnectionResult watched = run_connection(s);
+  const ConnectionResult watched = run_connection(builtin_connection_scenario("dcma-sine"));
   const ClearanceStats& c = watched.metrics.clearance;
   ASSERT_TRUE(c.monitored);
-  ASSERT_EQ(watched.series.clearance_m.size(), watched.series.t.size());
-  EXPECT_EQ(*std::min_element(watched.series.clearance_m.begin(), watched.series.clearance_m.end()),
-            c.minimum_m);
+  const ConnectionSeries& series = watched.series;
+  ASSERT_EQ(series.clearance_m.size(), series.t.size());
+  ASSERT_EQ(series.clearance_estimate_m.size(), series.t.size());
+  ASSERT_EQ(series.clearance_stop_distance_m.size(), series.t.size());
+  ASSERT_EQ(series.clearance_closing_m.size(), series.t.size());
+  EXPECT_EQ(*std::min_element(series.clearance_m.begin(), series.clearance_m.end()), c.minimum_m);
   EXPECT_GT(watched.metrics.phases[static_cast<int>(connect::Phase::Parked)].clearance_min_m, 5.0);
-  EXPECT_GT(watched.metrics.alarms[static_cast<int>(connect::AlarmCause::Clearance)].events, 0);
-  s.procedure.clearance_stops = true;
-  const ConnectionResult stopped = run_connection(s);
+  EXPECT_TRUE(watched.metrics.connected);
+  EXPECT_GT(c.minimum_m, 0.05);
+  EXPECT_EQ(watched.metrics.stops, 0);
+  EXPECT_EQ(watched.metrics.alarms[static_cast<int>(connect::AlarmCause::Clearance)].worst,
+            connect::Alarm::Warning);  // warned, never stopped
+  // The controller's estimate follows the true clearance (1 mm total-station noise, 0.1 s of
+  // latency, the encoders' noise) in the pursuit.
+  double worst_estimate_error = 0.0;
+  for (std::size_t i = 0; i < series.t.size(); ++i) {
+    if (series.phase[i] != static_cast<int>(connect::Phase::Pursuit)) continue;
+    worst_estimate_error = std::max(worst_estimate_error,
+                                    std::fabs(series.clearance_estimate_m[i] - series.clearance_m[i]));
+  }
+  EXPECT_LT(worst_estimate_error, 0.05);
+  const ConnectionResult stopped = run_connection(builtin_connection_scenario("dcma-reference-sea"));
   bool stop = false, retreat = false;
   for (const ConnectionEvent& e : stopped.events) {
     stop = stop || e.what.rfind("alarm stop clearance", 0) == 0;
     retreat = retreat || e.what.find("retreat: the manifold approaches the stopped arm") != std::string::npos;
   }
-  std::printf("clearance: watched %.3f m (%s, %s), with stops %.3f m, stop %d, retreat %d\n",
-              c.minimum_m, to_string(c.part), c.obstacle.c_str(),
+  std::printf("clearance: dcma-sine %.3f m (%s, %s; estimate within %.3f m), reference sea %.3f m,"
+              " stop %d, retreat %d\n",
+              c.minimum_m, to_string(c.part), c.obstacle.c_str(), worst_estimate_error,
               stopped.metrics.clearance.minimum_m, stop, retreat);
   EXPECT_TRUE(stop);
   EXPECT_TRUE(retreat);

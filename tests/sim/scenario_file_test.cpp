@@ -321,14 +321,14 @@ void expect_connection_error(const std::string& yaml, const std::string& needle)
 
 TEST(ScenarioFile, TheClearanceMonitorsSwitchesAreRead) {
   const ConnectionScenario d = parse_connection_scenario("base: dcma-sine\n", "d.yaml");
-  EXPECT_FALSE(d.procedure.clearance_stops);   // the defaults: warn, and retreat a stopped arm
+  EXPECT_TRUE(d.procedure.clearance_stops);   // the defaults: act on the stop level, and retreat
   EXPECT_TRUE(d.procedure.clearance_retreats);
   const ConnectionScenario s = parse_connection_scenario(
-      "base: dcma-sine\nprocedure: {clearance_stops: true, clearance_retreats: false}\n", "s.yaml");
-  EXPECT_TRUE(s.procedure.clearance_stops);
+      "base: dcma-sine\nprocedure: {clearance_stops: false, clearance_retreats: false}\n", "s.yaml");
+  EXPECT_FALSE(s.procedure.clearance_stops);
   EXPECT_FALSE(s.procedure.clearance_retreats);
   EXPECT_TRUE(parse_connection_scenario("base: olaf-reference-sea\n", "o.yaml").procedure.clearance_stops);
-  EXPECT_FALSE(parse_connection_scenario("base: olaf-followable-sea\n", "f.yaml").procedure.clearance_stops);
+  EXPECT_TRUE(parse_connection_scenario("base: olaf-followable-sea\n", "f.yaml").procedure.clearance_stops);
 }
 
 TEST(ScenarioFile, BadConnectionFilesAreRefusedAtTheirLine) {

@@ -3,11 +3,13 @@
 //
 //   parked --Deploy--> deploying --(coupler at P_t)--> pursuit --Approach--> approach
 //   approach --(d_p at its final value)--> ready; --Flange--> flanging --(d_p = 0, in
-//   tolerance)--> clamped (freewheel) --Disconnect--> disconnecting --(back at d_p)-->
-//   returning --(at the parking pose)--> parked
+//   tolerance)--> clamped (freewheel) --Disconnect--> disconnecting (the drive engaged on the
+//   manifold while the clamp opens, then d_p back up) --(back at d_p)--> returning --(at the
+//   parking pose)--> parked
 //
 // Safety: EmergencyStop from any moving phase gives a jerk-limited stop (stopping -> stopped);
-// from clamped it requests the emergency release of the coupler. Stop, the operator's ordinary
+// with the clamp closed it requests the emergency release of the coupler; any other stop while
+// the clamp is closed (the disconnection's opening) returns the arm to freewheel, clamped. Stop, the operator's ordinary
 // stop, gives the same jerk-limited stop without an alarm. The operating-envelope
 // monitor raises staged alarms (warning, stop, emergency release request) on the coupler
 // error, the coupler-manifold relative speed and the joint margins; the sensor watchdogs
@@ -107,7 +109,8 @@ struct ProcedureOptions {
   double reached_tolerance_m = 0.05;  // deploying -> pursuit when the coupler error is below
   double reached_hold_s = 2.0;        // ... for this long
   double clamp_tolerance_m = 0.10;    // clamping only with the coupler error below (tolerance)
-  double unclamp_time_s = 5.0;        // disconnecting: time to open the coupler
+  double unclamp_time_s = 5.0;        // disconnecting: time to open the coupler (the drive
+                                      // follows the manifold meanwhile)
   // Operating envelope (staged): warning and stop levels of the coupler error (approach,
   // flanging), of the coupler-manifold relative speed, and of the joint margin (distance to
   // the nearest joint range end); the release level of the joint margin when clamped.
@@ -115,20 +118,19 @@ struct ProcedureOptions {
   double speed_warning_m_s = 0.5, speed_stop_m_s = 1.0;
   double joint_margin_warning_rad = 0.05, joint_margin_stop_rad = 0.02;
   double joint_margin_release_rad = 0.01;
-  // Clearance between the arm and its surroundings (staged): a warning when the clearance is
-  // within clearance_warning_m of the stop distance (CycleInput::clearance_stop_distance_m),
-  // a stop when within clearance_stop_m of it, so that the stop ends before contact
-  // (clearance_stops). A stopped arm whose clearance comes within the stop level (the
-  // manifold coming at it) retreats to the parking pose instead of waiting to be hit
-  // (clearance_retreats, on by default: it can only act on an arm that has stopped; never
-  // after the operator's emergency stop or a drive failure, nor with a stale sensor: then it
-  // warns). The
-  // stop is off by default: on a moving manifold a stopped arm no longer follows it, so that
-  // near the manifold a stop turns the manifold's own motion into closing speed; the DCMA's
-  // deployment in the sine motion, which keeps 0.3 m while it moves, would be stopped within
-  // the stop level and retreat without connecting (docs/sim.md).
+  // Clearance between the arm and its surroundings (staged), on the arm's motion relative to
+  // them: a warning when the clearance is within clearance_warning_m of what the present
+  // closing would use up over a stop's time (CycleInput::clearance_closing_m), the stop level
+  // within clearance_stop_m of it. At the stop level the monitor acts (clearance_stops): it
+  // stops the arm when the stop itself ends clear (CycleInput::clearance_stop_distance_m
+  // within the clearance less clearance_stop_m), and otherwise retreats it to the parking
+  // pose at once (clearance_retreats): near a moving manifold a stopped arm no longer follows
+  // it, and the manifold's own motion would reach it. A stopped arm whose clearance comes
+  // within the stop level (the manifold coming at it) retreats too. Retreats never follow the
+  // operator's emergency stop or a drive failure, nor a stale sensor (the path follows the
+  // measured manifold): then the arm stops (or stays stopped) and the alarm warns.
   double clearance_warning_m = 0.3, clearance_stop_m = 0.1;
-  bool clearance_stops = false;
+  bool clearance_stops = true;
   bool clearance_retreats = true;
   // Longest time in each phase that ends by itself [s] (+inf: none). Beyond it the procedure
   // raises a stop alarm (AlarmCause::PhaseTimeout) and stops the arm: a deployment that never
@@ -157,11 +159,13 @@ struct CycleInput {
   std::array<SensorStatus, kSensorCount> sensors{};  // indexed by Sensor
   bool drive_fault = false;            // the joint drive failed this cycle (it stops itself)
   // The smallest distance between the arm and what it must not touch in this phase [m]
-  // (+inf: not monitored), and how much it can shrink before a stop begun now is over [m]
-  // (the braking arm against the obstacles' motion over the stop; held, over the time a
-  // retreat needs to move the arm).
+  // (+inf: not monitored); how much of it a stop begun now uses up before it is over [m] (the
+  // braking arm against the obstacles' motion over the stop; held, over the time a retreat
+  // needs to move the arm); and how much of it the present closing would use up over that
+  // time [m] (the clearance's rate of decrease held: the arm's motion relative to them).
   double clearance_m = std::numeric_limits<double>::infinity();
   double clearance_stop_distance_m = 0.0;
+  double clearance_closing_m = 0.0;
 };
 
 // What the procedure decides each cycle.
@@ -207,6 +211,7 @@ class Procedure {
   void advance_distance(double time_s) noexcept;
   void raise(CycleOutput& out, AlarmCause cause, Alarm level, double value,
              double threshold) const noexcept;
+  [[nodiscard]] bool may_retreat(const CycleInput& in) const noexcept;
   [[nodiscard]] double phase_timeout(Phase phase) const noexcept;
 
   ProcedureOptions options_;

@@ -76,6 +76,10 @@ class Plant {
 
   // Every joint at rest at q (delay lines full of u = 0: inside the dead zones).
   void reset(const JointArray& q_rad) noexcept;
+  // Every joint moved to q [rad] by an outside constraint (the coupler clamped to the
+  // manifold), its velocity, valve and delay-line state kept: the drive's flow goes on as it
+  // was, so that the joints carry on from there once the constraint lets go.
+  void place(const JointArray& q_rad) noexcept;
   // Advances dt_s (a whole number of plant steps, relative 1e-9; false and nothing done
   // otherwise) with the valve commands u (clamped to [-1, 1]; NaN is taken as 0) and the load
   // torques tau [N m] (what the actuators must provide) held.

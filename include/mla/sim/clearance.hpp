@@ -176,12 +176,14 @@ struct HullDimensions {
 // flanging: those two are reported apart, for the caller to judge with the phase.
 struct ClearanceReport {
   double flng_m = 0.0;              // arm (riser excluded) to FLNG hull, deck edge, pedestal
-  double lngc_m = 0.0;              // arm to LNGC hull, deck edge, pipework (+ flange, coupler excluded)
+  double lngc_m = 0.0;              // arm to LNGC hull, deck edge, pipework (+ flange), coupler to
+                                    // hull and deck edge
+  double coupler_pipework_m = 0.0;  // coupler to the manifold's pipework behind the flange
   double arm_no_go_m = 0.0;         // arm except the coupler to the no-go volume
   double coupler_flange_m = 0.0;    // coupler to the presentation flange (0: touching the face)
   double coupler_no_go_m = 0.0;     // coupler to the no-go volume (<= 0: inside, magnitude: depth)
   bool coupler_in_no_go = false;    // coupler_no_go_m <= 0
-  double minimum_m = 0.0;           // min(flng_m, lngc_m, arm_no_go_m): must stay > 0
+  double minimum_m = 0.0;           // min(flng_m, lngc_m, coupler_pipework_m, arm_no_go_m): > 0
   ArmPart minimum_part = ArmPart::Riser;             // the arm part of the minimum
   Obstacle minimum_obstacle = Obstacle::FlngHull;    // the obstacle of the minimum
   Eigen::Vector3d minimum_arm_point_0_m = Eigen::Vector3d::Zero();       // witness on the arm, R_0
@@ -208,5 +210,12 @@ struct ClearanceReport {
 // obstacle ("manifold_flange", "manifold_no_go") when it is the smallest, else nullptr.
 [[nodiscard]] double clearance_of_phase(const ClearanceReport& report, connect::Phase phase,
                                         bool leaving_no_go, const char** what) noexcept;
+
+// The clearance the monitor alarms on [m]: clearance_of_phase without, in the connection
+// itself, the coupler to the pipework behind the flange (at flanging the coupler is within
+// the flange's depth of it by design; the coupler error and the clamp tolerance watch the
+// coupler there, and the record keeps the pair).
+[[nodiscard]] double monitored_clearance(const ClearanceReport& report, connect::Phase phase,
+                                         bool leaving_no_go) noexcept;
 
 }  // namespace mla::sim

@@ -193,6 +193,9 @@ struct ConnectionSeries {
   std::vector<int> phase, alarm;  // connect::Phase, connect::Alarm (the cycle's worst level)
   std::vector<int> alarm_cause;   // connect::AlarmCause of `alarm`, -1 when none
   std::vector<double> clearance_m;  // the true clearance of the phase's pairs (+inf: none)
+  // The controller's clearance on its estimates, its stop distance and its closing distance
+  // (ControllerStatus).
+  std::vector<double> clearance_estimate_m, clearance_stop_distance_m, clearance_closing_m;
   // The joints' targets (IK), the drive's references (in freewheel, when the arm follows the
   // manifold passively, the passive angles), and the true angles [rad].
   std::array<std::vector<double>, 4> q_target, q_ref, q;

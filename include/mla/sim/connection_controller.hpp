@@ -60,6 +60,12 @@ struct ControllerStatus {
   // the status came through a link that does not carry it (the PLC's registers).
   std::array<connect::SensorStatus, connect::kSensorCount> sensors{};
   bool sensors_known = true;
+  // The clearance monitor's view (connect::CycleInput): the phase's clearance on the estimates
+  // [m] (+inf: not monitored), how much of it a stop begun now would use up, and how much the
+  // present closing would use up over the stop's time [m].
+  double clearance_estimate_m = std::numeric_limits<double>::infinity();
+  double clearance_stop_distance_m = 0.0;
+  double clearance_closing_m = 0.0;
 };
 
 struct ControllerCycle {

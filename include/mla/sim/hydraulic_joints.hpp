@@ -56,6 +56,7 @@ class HydraulicJointPlant final : public JointPlant {
   HydraulicJointPlant(const kin::ArmModel& arm, std::uint64_t seed);
   void reset(const std::array<double, kArmActuatedJoints>& angles_rad) noexcept override;
   void step(const JointCommand& command, double dt_s) noexcept override;
+  void hold_at(const std::array<double, kArmActuatedJoints>& angles_rad) noexcept override;
   [[nodiscard]] const std::array<double, kArmActuatedJoints>& encoders_rad()
       const noexcept override {
     return encoders_;

@@ -56,6 +56,12 @@ class JointPlant {
   virtual ~JointPlant() = default;
   // Places every joint at rest at `angles_rad` [rad].
   virtual void reset(const std::array<double, kArmActuatedJoints>& angles_rad) noexcept = 0;
+  // After a step() under the drive's command, the joints held at `angles_rad` [rad] by the
+  // clamped coupler (the arm goes where the manifold takes it), their drive's state kept
+  // (JointPlant with dynamics: velocity, valve, delay line), the encoders reading there.
+  virtual void hold_at(const std::array<double, kArmActuatedJoints>& angles_rad) noexcept {
+    reset(angles_rad);
+  }
   // The joints under `command` for dt_s [s].
   virtual void step(const JointCommand& command, double dt_s) noexcept = 0;
   // The encoders' reading after the last step() or reset() (noise and quantization) [rad].

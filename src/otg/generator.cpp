@@ -944,15 +944,6 @@ TimeFixedPlan* stretch_plan(AxisPlan& plan, double target, const Limits& limits)
 // does not fit (the duration, or `max_pieces`: the storage left beside the recovery stage).
 bool stop_hold_move(const Frame& f, double duration, int max_pieces, Pieces& body) noexcept;
 
-// The shortest duration of stop_hold_move (no hold), or infinity when it does not apply.
-double stop_hold_move_earliest(const Frame& f, int max_pieces) noexcept {
-  Pieces body;
-  if (!stop_hold_move(f, kMaxDuration, max_pieces, body)) return kInf;
-  double hold = 0.0;
-  for (int i = 0; i < body.count; ++i) hold = std::max(hold, body.jerk[i] == 0.0 ? body.duration[i] : 0.0);
-  return body.total_time() - hold;
-}
-
 bool stop_hold_move(const Frame& f, double duration, int max_pieces, Pieces& body) noexcept {
   const detail::StageMetrics stop = detail::first_stage_metrics(f.v0, f.a0, 0.0, f.J, f.A);
   const double room = cruise_room(f, 0.0);
@@ -978,8 +969,50 @@ bool stop_hold_move(const Frame& f, double duration, int max_pieces, Pieces& bod
   return true;
 }
 
+// The axis reaches its target before `duration` and holds it: the slowest profile of the
+// lowered-vr family that ends by then (the end of its upper region, cruise at the natural
+// velocity v_mid; ProfileType::TimeFixed), else the time-optimal profile (its type kept), then a
+// hold at rest on the target (info.hold_s). Used for
+// the durations no hold-free profile of the families above meets (a moving start whose target is
+// too close to stretch the motion without reversing): being at rest on the target at some
+// instant, an axis can be at rest there at any later one, so every duration from the optimum on
+// is feasible and the synchronization never has to wait beyond the slowest axis' optimum.
+void arrive_and_hold(AxisPlan& plan, double target, const Limits& limits, double duration,
+                     Pieces& pieces, ProfileInfo& info) noexcept {
+  const double recovery = plan.info.recovery_s;
+  TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
+  Pieces body;
+  double v = 0.0;
+  if (stretch && stretch->upper && stretch->v_mid > 0.0 &&
+      recovery + upper_region_end(*stretch) <= duration &&
+      cruise_room(stretch->frame, stretch->v_mid) >= 0.0) {
+    (void)stretched_duration(stretch->frame, stretch->v_mid, &body);
+    v = stretch->v_mid;
+  }
+  if (body.count > 0 && plan.details.recovery_count + body.count + 1 <=
+                            static_cast<int>(Trajectory::kMaxSegments)) {
+    pieces.count = 0;
+    for (int i = 0; i < plan.details.recovery_count; ++i) {
+      pieces.add(plan.optimal.duration[i], plan.optimal.jerk[i]);
+    }
+    pieces.append(body, stretch->s);
+    info = {};
+    info.type = ProfileType::TimeFixed;
+    info.direction = stretch->s;
+    info.cruise_velocity = stretch->s * v;
+    info.recovery_s = recovery;
+  } else {
+    pieces = plan.optimal;  // (its description kept: the profile is the optimum's)
+    info = plan.info;
+  }
+  info.stage_scaling = false;
+  info.hold_s = std::max(duration - pieces.total_time(), 0.0);
+  pieces.add(info.hold_s, 0.0);
+}
+
 // Pieces and description of a planned axis that lasts exactly `duration` seconds: the optimum
-// itself, the thesis' stage scaling, or the fallback that lowers vr.
+// itself, the thesis' stage scaling, the fallback that lowers vr, or (where none of them fits)
+// the arrival before the end and a hold.
 Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double duration,
                     Pieces& pieces, ProfileInfo& info) noexcept {
   const double tol = 1e-12 * std::max(1.0, plan.t_optimal);
@@ -1005,7 +1038,10 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
     info.type = ProfileType::AtRest;
   } else {
     TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
-    if (!stretch) return {Result::InvalidDuration, "duration", duration};
+    if (!stretch) {
+      arrive_and_hold(plan, target, limits, duration, pieces, info);
+      return {};
+    }
     double v = 0.0;
     info.stage_scaling = thesis_time_scaling(*stretch, duration - recovery, pieces, v);
     if (!info.stage_scaling) {
@@ -1018,7 +1054,8 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
            !solve_stretch(*stretch, duration - recovery, v))) {
         // (no lowered vr fits: the target is just beyond the full-stop position)
         if (!stop_hold_move(stretch->frame, duration - recovery, room_for_body, body)) {
-          return {Result::InvalidDuration, "duration", duration};
+          arrive_and_hold(plan, target, limits, duration, pieces, info);
+          return {};
         }
         v = -1.0;
       }
@@ -1037,7 +1074,8 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
       // 1e-10 of the duration, the full stop, a hold and the short move from rest instead.
       if (std::fabs(body.total_time() - (duration - recovery)) > 1e-10 * std::max(1.0, duration)) {
         if (!stop_hold_move(stretch->frame, duration - recovery, room_for_body, body)) {
-          return {Result::InvalidDuration, "duration", duration};
+          arrive_and_hold(plan, target, limits, duration, pieces, info);
+          return {};
         }
         v = 0.0;
       }
@@ -1051,33 +1089,14 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
   return {};
 }
 
-// Earliest duration >= at_least at which stretch_axis succeeds: at_least itself when it does,
-// else the earliest one of the fallback's regions (where the fallback is known to succeed).
-double earliest(AxisPlan& plan, double target, const Limits& limits, double at_least) noexcept {
-  if (at_least <= plan.t_optimal) return plan.t_optimal;
-  Pieces pieces;
-  ProfileInfo info;
-  if (stretch_axis(plan, target, limits, at_least, pieces, info).ok()) return at_least;
-  TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
-  if (!stretch) return plan.t_optimal;
-  const double recovery = plan.info.recovery_s;
-  double t = recovery + earliest_stretch(*stretch, at_least - recovery);
-  if (!(t > at_least)) {  // the stretch fails where it should not: the stop, hold and move
-    t = recovery + stop_hold_move_earliest(
-                       stretch->frame,
-                       static_cast<int>(Trajectory::kMaxSegments) - plan.details.recovery_count);
-    if (!(t > at_least)) t = kInf;
-  }
-  return t;
-}
-
 }  // namespace
 
 double earliest_feasible_duration(const State& start, double target, const Limits& limits,
                                   double at_least) noexcept {
   AxisPlan plan;
   if (!plan_axis(start, target, limits, plan).ok() || !std::isfinite(at_least)) return -1.0;
-  return earliest(plan, target, limits, at_least);
+  // Every duration from the optimum on is feasible (arrive_and_hold).
+  return std::max(at_least, plan.t_optimal);
 }
 
 Status generate_time_fixed(const State& start, double target, const Limits& limits,
@@ -1110,28 +1129,15 @@ Status generate_synchronized(std::span<const State> starts, std::span<const doub
     }
     common = std::max(common, plans[i].t_optimal);
   }
-  // The slowest axis sets the duration (eq. 4.23). Every axis is solved at it; when one cannot
-  // be stretched to it (a moving start whose target is too close), the duration moves on to that
-  // axis' earliest feasible one and the axes are solved again (each pass moves it forward).
+  // The slowest axis sets the duration (eq. 4.23); every axis can meet it (stretch_axis).
   std::array<Pieces, kMaxAxes> pieces;
   std::array<ProfileInfo, kMaxAxes> infos;
-  for (std::size_t pass = 0;; ++pass) {
-    std::size_t i = 0;
-    double next = common;
-    for (; i < n; ++i) {
-      Status s = stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
-      if (s.ok()) continue;
-      if (s.result == Result::InvalidDuration && pass < n) {
-        next = earliest(plans[i], targets[i], limits[i], common);
-      }
-      if (!(next > common)) {
-        s.axis = static_cast<int>(i);
-        return s;
-      }
-      break;
+  for (std::size_t i = 0; i < n; ++i) {
+    Status s = stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
+    if (!s.ok()) {
+      s.axis = static_cast<int>(i);
+      return s;
     }
-    if (i == n) break;
-    common = next;
   }
   // Every axis solved: only now is the output written (it is left untouched on error).
   for (std::size_t i = 0; i < n; ++i) {

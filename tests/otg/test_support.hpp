@@ -225,17 +225,28 @@ inline std::string check_trajectory(const Trajectory& traj, const State& start, 
       return fail("|v| after the recovery", v_extreme(pieces[k]), V);
     }
   }
-  // The final braking: from the last instant before the end with a = 0.
+  // The final braking: from the last instant before the end of the motion with a = 0 (a
+  // trailing hold at rest on the target, info().hold_s, is not part of the motion).
   const double a_zero = 1e-12 * a_scale;
+  std::size_t motion_end = pieces.size();
+  if (traj.info().hold_s > 0.0) {
+    const Piece& last = pieces.back();
+    if (last.j != 0.0 || std::fabs(static_cast<double>(last.a)) > a_zero ||
+        std::fabs(static_cast<double>(last.v)) > tol * v_scale ||
+        std::fabs(last.d - traj.info().hold_s) > 1e-9 * std::max(1.0, T)) {
+      return fail("the hold at the end is not at rest", last.d, traj.info().hold_s);
+    }
+    --motion_end;
+  }
   double t_brake = -1.0;
-  for (std::size_t k = first_inside; k < pieces.size(); ++k) {
+  for (std::size_t k = first_inside; k < motion_end; ++k) {
     const Piece& pc = pieces[k];
     const double a0 = static_cast<double>(pc.a), a1 = a_end(pc);
     if (std::fabs(a0) <= a_zero) t_brake = pc.t0;
     if ((a0 > a_zero && a1 < -a_zero) || (a0 < -a_zero && a1 > a_zero)) {
       t_brake = pc.t0 - a0 / pc.j;
     }
-    if (std::fabs(a1) <= a_zero && k + 1 < pieces.size()) t_brake = pc.t0 + pc.d;
+    if (std::fabs(a1) <= a_zero && k + 1 < motion_end) t_brake = pc.t0 + pc.d;
   }
   bool falling = t_brake < 0.0;  // no zero: an initial |a| above d_max may only fall
   for (std::size_t k = first_inside; k < pieces.size(); ++k) {

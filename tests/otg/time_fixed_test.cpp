@@ -31,7 +31,7 @@ TEST(TimeFixed, StretchedDurationsAreMetExactly) {
                                 << c.limits.v_max << " " << c.limits.a_max << " "
                                 << c.limits.d_max << " " << c.limits.j_max << " optimal "
                                 << optimal.duration() << " " << to_string(optimal.info().type);
-    if (feasible > wanted) ++infeasible;
+    EXPECT_EQ(feasible, wanted);  // every duration from the optimum on is feasible
     Trajectory t;
     const Status s = generate_time_fixed(c.start, c.target, c.limits, feasible, t);
     ASSERT_TRUE(s.ok()) << describe(s) << " case " << i << " start (" << c.start.p << ", "
@@ -42,9 +42,10 @@ TEST(TimeFixed, StretchedDurationsAreMetExactly) {
     EXPECT_NEAR(t.duration(), feasible, 1e-9 * feasible);
     expect_valid(t, c.start, c.target, c.limits);
     scaled_by_stages += t.info().stage_scaling ? 1 : 0;
+    infeasible += t.info().hold_s > 0.0 ? 1 : 0;
     if (HasFailure()) break;
   }
-  std::printf("%d cases, %d requested durations moved to the earliest feasible one, %d solved "
+  std::printf("%d cases, %d arrive early and hold (no hold-free profile), %d solved "
               "by the thesis' stage scaling (eqs. 4.24-4.29), the others by lowering vr\n",
               cases, infeasible, scaled_by_stages);
 }

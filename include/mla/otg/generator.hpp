@@ -48,25 +48,25 @@ namespace mla::otg {
 
 // Trajectory from `start` to rest at `target` that lasts exactly `duration` seconds, which must
 // be at least the time-optimal duration (Sec. 4.4). The profile keeps the time-optimal structure
-// (jerk at j_max in every jerk phase) and lowers the cruise velocity vr until the duration
-// matches; the common case (both stages saturated) is a quadratic in vr, the others a bracketed
-// root solve. A few durations just above the optimum may be infeasible for a moving start
-// (the target is too close to stretch the motion without reversing): Result::InvalidDuration,
-// and `earliest_feasible_duration` tells the first feasible one. When the target is the
-// full-stop position (or just beyond it) the longer durations stop, hold (and make the short
-// move from rest).
+// (the thesis' stage scaling, eqs. 4.24-4.29, or jerk at j_max in every jerk phase with a lowered
+// cruise velocity vr; the common case is a quadratic, the others a bracketed root solve). When
+// the target is the full-stop position (or just beyond it) the longer durations stop, hold (and
+// make the short move from rest). For a moving start, a few durations just above the optimum
+// have no such profile (the target is too close to stretch the motion without reversing): the
+// axis then arrives early and holds at rest on the target (info().hold_s). Every duration from
+// the optimum on is therefore feasible; a shorter one is Result::InvalidDuration.
 [[nodiscard]] Status generate_time_fixed(const State& start, double target, const Limits& limits,
                                          double duration, Trajectory& out) noexcept;
 
-// Earliest duration >= `at_least` for which generate_time_fixed succeeds (the time-optimal
-// duration itself is always feasible). Returns a negative value on invalid input.
+// Earliest duration >= `at_least` for which generate_time_fixed succeeds: max(at_least, the
+// time-optimal duration) (every longer duration is feasible). Negative on invalid input.
 [[nodiscard]] double earliest_feasible_duration(const State& start, double target,
                                                 const Limits& limits, double at_least) noexcept;
 
-// Synchronized multi-axis move (Sec. 4.4, eq. 4.23): every axis reaches its target at the same
-// instant, the duration of the slowest axis (or, when that duration is infeasible for another
-// axis, the earliest common feasible duration). Spans have one element per axis; at most
-// kMaxAxes axes. `duration` receives the common duration.
+// Synchronized multi-axis move (Sec. 4.4, eq. 4.23): every axis' trajectory lasts the duration
+// of the slowest axis, the earliest duration every axis can meet (each meets every duration from
+// its own optimum on; see generate_time_fixed). Spans have one element per axis; at most kMaxAxes
+// axes. `duration` receives the common duration [s].
 inline constexpr std::size_t kMaxAxes = 16;
 [[nodiscard]] Status generate_synchronized(std::span<const State> starts,
                                            std::span<const double> targets,

@@ -43,6 +43,10 @@ struct ProfileInfo {
   // TimeFixed only: true when the thesis' stage scaling (eqs. 4.24-4.29) gave the profile,
   // false when the fallback (j_max kept in every stage, vr lowered) did.
   bool stage_scaling = false;
+  // Time-fixed and synchronized trajectories: how long [s] the axis holds at rest on its target
+  // before the end (it arrives early: no hold-free profile of the time-fixed families meets the
+  // duration; the type is then TimeFixed or, when the profile is the optimum's, the optimum's).
+  double hold_s = 0.0;
 };
 
 // One constant-jerk piece: starts at `t0` in state (p, v, a) and applies jerk `j`.

@@ -1111,14 +1111,127 @@ Status generate_time_fixed(const State& start, double target, const Limits& limi
   return {};
 }
 
+const char* to_string(SyncMode mode) noexcept {
+  switch (mode) {
+    case SyncMode::Time: return "time";
+    case SyncMode::Phase: return "phase";
+    case SyncMode::TimeFallback: return "time-fallback";
+  }
+  return "?";
+}
+
+namespace {
+
+Status validate_time_step(double time_step) noexcept {
+  if (!std::isfinite(time_step)) return {Result::NotFinite, "time_step", time_step};
+  if (time_step != 0.0 && !(time_step >= kMinLimit && time_step <= kMaxDuration)) {
+    return {Result::OutOfRange, "time_step", time_step};
+  }
+  return {};
+}
+
+// The smallest multiple k * time_step [s] not shorter than `duration` (a multiple within the
+// generators' tolerance, 1e-12 relative, below it counts: it is met by the optimum itself).
+double discrete_duration(double duration, double time_step) noexcept {
+  if (!(time_step > 0.0)) return duration;
+  double k = std::ceil(duration / time_step);
+  const double tol = 1e-12 * std::max(1.0, duration);
+  if (k >= 1.0 && (k - 1.0) * time_step >= duration - tol) k -= 1.0;
+  if (k * time_step < duration - tol) k += 1.0;
+  return std::max(k, 1.0) * time_step;
+}
+
+// Phase synchronization (SyncOptions::phase): true when it applies, with every axis' trajectory
+// written; false (nothing written) when the states are not collinear with the move or the
+// reference problem cannot be posed (limits out of the accepted range once brought onto it).
+bool phase_synchronize(std::span<const State> starts, std::span<const double> targets,
+                       std::span<const Limits> limits, double time_step,
+                       std::span<Trajectory> out, double& duration) noexcept {
+  const std::size_t n = starts.size();
+  std::size_t ref = 0;
+  double v_scale = 0.0, a_scale = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::fabs(targets[i] - starts[i].p) > std::fabs(targets[ref] - starts[ref].p)) ref = i;
+    v_scale = std::max(v_scale, std::fabs(starts[i].v));
+    a_scale = std::max(a_scale, std::fabs(starts[i].a));
+  }
+  const double d_ref = targets[ref] - starts[ref].p;
+  if (!(d_ref != 0.0)) return false;
+  const double lambda = starts[ref].v / d_ref, mu = starts[ref].a / d_ref;
+  Limits l = limits[ref];
+  std::array<double, kMaxAxes> ratio{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = targets[i] - starts[i].p;
+    if (std::fabs(starts[i].v - lambda * d) > 1e-12 * v_scale ||
+        std::fabs(starts[i].a - mu * d) > 1e-12 * a_scale) {
+      return false;
+    }
+    ratio[i] = d / d_ref;  // |ratio| <= 1
+    if (ratio[i] == 0.0) continue;
+    const double c = std::fabs(ratio[i]);
+    l.v_max = std::min(l.v_max, limits[i].v_max / c);
+    l.a_max = std::min(l.a_max, limits[i].a_max / c);
+    l.d_max = std::min(l.d_max, limits[i].d_max / c);
+    l.j_max = std::min(l.j_max, limits[i].j_max / c);
+  }
+  Trajectory path;
+  const Status s = generate_time_optimal(starts[ref], targets[ref], l, time_step, path);
+  if (!s.ok()) return false;
+  std::array<double, Trajectory::kMaxSegments> durations{}, jerks{};
+  const std::size_t count = path.segment_count();
+  for (std::size_t k = 0; k < count; ++k) durations[k] = path.segment(k).duration;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < count; ++k) jerks[k] = ratio[i] * path.segment(k).j;
+    ProfileInfo info = path.info();
+    const double c = ratio[i];
+    info.direction = c > 0.0 ? info.direction : c < 0.0 ? -info.direction : 0;
+    info.peak_acceleration *= c;
+    info.cruise_velocity *= c;
+    info.peak_deceleration *= c;
+    if (c == 0.0) info.type = ProfileType::AtRest;
+    (void)out[i].assign(starts[i], std::span(durations).first(count),
+                        std::span(jerks).first(count), targets[i], info);
+  }
+  duration = path.duration();
+  return true;
+}
+
+}  // namespace
+
+Status generate_time_optimal(const State& start, double target, const Limits& limits,
+                             double time_step, Trajectory& out) noexcept {
+  if (Status s = validate_time_step(time_step); !s.ok()) return s;
+  if (!(time_step > 0.0)) return generate_time_optimal(start, target, limits, out);
+  AxisPlan plan;
+  if (Status s = plan_axis(start, target, limits, plan); !s.ok()) return s;
+  const double duration = discrete_duration(plan.t_optimal, time_step);
+  if (Status s = duration_status(duration); !s.ok()) return s;
+  Pieces pieces;
+  ProfileInfo info;
+  if (Status s = stretch_axis(plan, target, limits, duration, pieces, info); !s.ok()) return s;
+  if (Status s = capacity_status(pieces); !s.ok()) return s;
+  emit(start, target, pieces, info, out);
+  return {};
+}
+
 Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,
                              std::span<const Limits> limits, std::span<Trajectory> out,
                              double& duration) noexcept {
+  SyncResult result;
+  const Status s = generate_synchronized(starts, targets, limits, SyncOptions{}, out, result);
+  if (s.ok()) duration = result.duration;
+  return s;
+}
+
+Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,
+                             std::span<const Limits> limits, const SyncOptions& options,
+                             std::span<Trajectory> out, SyncResult& result) noexcept {
   const std::size_t n = starts.size();
   if (n > kMaxAxes) return {Result::CapacityExceeded, "axes", static_cast<double>(n)};
   if (targets.size() != n || limits.size() != n || out.size() != n) {
     return {Result::CapacityExceeded, "axes (span sizes differ)", static_cast<double>(n)};
   }
+  if (Status s = validate_time_step(options.time_step); !s.ok()) return s;
   std::array<AxisPlan, kMaxAxes> plans;
   double common = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -1129,7 +1242,17 @@ Status generate_synchronized(std::span<const State> starts, std::span<const doub
     }
     common = std::max(common, plans[i].t_optimal);
   }
-  // The slowest axis sets the duration (eq. 4.23); every axis can meet it (stretch_axis).
+  if (options.phase) {
+    double phase_duration = 0.0;
+    if (phase_synchronize(starts, targets, limits, options.time_step, out, phase_duration)) {
+      result = {phase_duration, SyncMode::Phase};
+      return {};
+    }
+  }
+  // The slowest axis sets the duration (eq. 4.23), rounded up to the time step; every axis can
+  // meet it (stretch_axis).
+  common = discrete_duration(common, options.time_step);
+  if (Status s = duration_status(common); !s.ok()) return s;
   std::array<Pieces, kMaxAxes> pieces;
   std::array<ProfileInfo, kMaxAxes> infos;
   for (std::size_t i = 0; i < n; ++i) {
@@ -1147,7 +1270,7 @@ Status generate_synchronized(std::span<const State> starts, std::span<const doub
     }
   }
   for (std::size_t i = 0; i < n; ++i) emit(starts[i], targets[i], pieces[i], infos[i], out[i]);
-  duration = common;
+  result = {common, options.phase ? SyncMode::TimeFallback : SyncMode::Time};
   return {};
 }
 

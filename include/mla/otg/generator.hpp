@@ -73,4 +73,50 @@ inline constexpr std::size_t kMaxAxes = 16;
                                            std::span<const Limits> limits,
                                            std::span<Trajectory> out, double& duration) noexcept;
 
+// --- Options: discrete durations and phase synchronization ---
+
+// How a synchronized move was synchronized.
+enum class SyncMode : int {
+  Time = 0,          // time synchronization (phase synchronization not asked for)
+  Phase = 1,         // phase synchronization: every axis on one straight line in joint space
+  TimeFallback = 2,  // phase synchronization asked for, not applicable: time synchronization
+};
+
+[[nodiscard]] const char* to_string(SyncMode mode) noexcept;
+
+struct SyncOptions {
+  // > 0: the duration is the smallest multiple of time_step [s] (e.g. 0.03, the PLC cycle) that
+  // every axis can meet, so that the targets are reached exactly on a cycle; 0: no constraint.
+  // Accepted: 0 or [kMinLimit, kMaxDuration] s (else Result::OutOfRange / NotFinite, field
+  // "time_step").
+  double time_step = 0.0;
+  // Phase synchronization: when the start states are collinear with the move (every axis'
+  // velocity and acceleration the same multiple of its distance to go, target - p; at rest is
+  // the common case), every axis moves on the straight line from its start to its target: the
+  // reference axis (the largest distance) is solved time-optimally under the limits of every
+  // axis brought onto it (v_max_i |d_ref / d_i|, ...) and the others are its profile scaled by
+  // d_i / d_ref. This duration can exceed the time-synchronized one (when different axes bound
+  // different limits). Otherwise the move is time-synchronized and SyncMode::TimeFallback
+  // reported. Collinearity is accepted to 1e-12 of the largest velocity / acceleration.
+  bool phase = false;
+};
+
+struct SyncResult {
+  double duration = 0.0;  // the common duration [s]
+  SyncMode mode = SyncMode::Time;
+};
+
+// Time-optimal trajectory whose duration is the smallest multiple of `time_step` [s] at least
+// the time-optimal duration (time_step as in SyncOptions; 0: generate_time_optimal itself).
+[[nodiscard]] Status generate_time_optimal(const State& start, double target,
+                                           const Limits& limits, double time_step,
+                                           Trajectory& out) noexcept;
+
+// generate_synchronized with options (discrete durations, phase synchronization).
+[[nodiscard]] Status generate_synchronized(std::span<const State> starts,
+                                           std::span<const double> targets,
+                                           std::span<const Limits> limits,
+                                           const SyncOptions& options, std::span<Trajectory> out,
+                                           SyncResult& result) noexcept;
+
 }  // namespace mla::otg

@@ -37,6 +37,17 @@ TEST(Allocation, GeneratorsAndSamplingAllocateNothing) {
                  .ok();
     sum += earliest_feasible_duration(starts[0], targets[0], kLimits, 3.0);
     all_ok = all_ok && generate_synchronized(starts, targets, limits, sync, duration).ok();
+    // Discrete durations and phase synchronization (at rest: it applies; moving: the fallback).
+    all_ok = all_ok && generate_time_optimal(starts[0], targets[0], kLimits, 0.03, fixed).ok();
+    SyncResult result;
+    const SyncOptions discrete_phase{.time_step = 0.03, .phase = true};
+    const std::array<State, 3> at_rest{State{0.0, 0.0, 0.0}, State{1.0, 0.0, 0.0}, State{}};
+    all_ok = all_ok &&
+             generate_synchronized(at_rest, targets, limits, discrete_phase, sync, result).ok() &&
+             result.mode == SyncMode::Phase;
+    all_ok = all_ok &&
+             generate_synchronized(starts, targets, limits, discrete_phase, sync, result).ok() &&
+             result.mode == SyncMode::TimeFallback;
     all_ok = all_ok && generate_filtered(starts[2], 1.0, kLimits,
                                          {JerkPattern::SineSquared, 0.0, 0.0}, filtered)
                            .ok();

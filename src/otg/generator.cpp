@@ -1141,6 +1141,84 @@ double discrete_duration(double duration, double time_step) noexcept {
   return std::max(k, 1.0) * time_step;
 }
 
+// Where a trajectory leaves a position range: "" when it stays inside (to 1e-12 of the range's
+// magnitude), else the limit's name ("q_min" / "q_max") and in `reached` the extreme position.
+const char* range_exceeded(const Trajectory& t, const PositionRange& range,
+                           double& reached) noexcept {
+  double lowest = 0.0, highest = 0.0;
+  t.position_extremes(lowest, highest);
+  const double tol = 1e-12 * std::max({1.0, std::fabs(range.q_min), std::fabs(range.q_max)});
+  if (lowest < range.q_min - tol) {
+    reached = lowest;
+    return "q_min";
+  }
+  if (highest > range.q_max + tol) {
+    reached = highest;
+    return "q_max";
+  }
+  return "";
+}
+
+// The full stop from `start` braking at most at `limit` (an |a| above it first ramped back).
+void stop_pieces(const State& start, const Limits& l, double limit, Pieces& out) noexcept {
+  out.count = 0;
+  out.overflowed = false;
+  const double J = l.j_max;
+  if (std::fabs(start.a) > limit) out.add((std::fabs(start.a) - limit) / J, start.a > 0.0 ? -J : J);
+  const Motion m = run(out, {start.p, start.v, start.a});
+  first_stage(m.v, m.a, 0.0, J, limit, out);
+}
+
+// An axis that must stop before it moves (its profile would leave its range): the stop, and
+// the plan of the move from rest where it ends.
+struct StopFirst {
+  Pieces stop;
+  double stop_s = 0.0;
+  State rest{};
+};
+
+// The stop of a StopFirst: braking at min(a_max, d_max) (within both bounds of the contract of
+// types.hpp), or at d_max when that one stays inside the range and the other does not.
+// False when no stop stays inside: `full_stop` then holds the stop that goes least far.
+bool plan_stop_first(const State& start, const Limits& l, const PositionRange& range,
+                     StopFirst& plan, Trajectory& full_stop, const char*& field,
+                     double& reached) noexcept {
+  const double limits_to_try[2] = {std::min(l.a_max, l.d_max), l.d_max};
+  for (int k = 0; k < (l.d_max > l.a_max ? 2 : 1); ++k) {
+    stop_pieces(start, l, limits_to_try[k], plan.stop);
+    const Motion end = run(plan.stop, {start.p, start.v, start.a});
+    emit(start, end.p, plan.stop, ProfileInfo{.type = ProfileType::FullStop}, full_stop);
+    field = range_exceeded(full_stop, range, reached);
+    if (*field == '\0') {
+      plan.stop_s = plan.stop.total_time();
+      plan.rest = {end.p, 0.0, 0.0};
+      return true;
+    }
+  }
+  return false;
+}
+
+// The stop, then the move from rest (time-optimal when duration <= 0, else stretched so that
+// the whole lasts `duration`).
+Status stop_then_move(const StopFirst& plan, double target, const Limits& l, double duration,
+                      Pieces& pieces, ProfileInfo& info) noexcept {
+  AxisPlan move;
+  if (Status s = plan_axis(plan.rest, target, l, move); !s.ok()) return s;
+  Pieces body;
+  if (duration > 0.0) {
+    if (Status s = stretch_axis(move, target, l, duration - plan.stop_s, body, info); !s.ok()) {
+      return s;
+    }
+  } else {
+    body = move.optimal;
+    info = move.info;
+  }
+  pieces = plan.stop;
+  pieces.append(body);
+  info.recovery_s = 0.0;
+  return {};
+}
+
 // Phase synchronization (SyncOptions::phase): true when it applies, with every axis' trajectory
 // written; false (nothing written) when the states are not collinear with the move or the
 // reference problem cannot be posed (limits out of the accepted range once brought onto it).
@@ -1214,6 +1292,14 @@ Status generate_time_optimal(const State& start, double target, const Limits& li
   return {};
 }
 
+Status generate_time_optimal(const State& start, double target, const Limits& limits,
+                             const PositionRange& range, Trajectory& out) noexcept {
+  const std::span<const PositionRange> ranges(&range, 1);
+  SyncResult result;
+  return generate_synchronized(std::span(&start, 1), std::span(&target, 1), std::span(&limits, 1),
+                               SyncOptions{.ranges = ranges}, std::span(&out, 1), result);
+}
+
 Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,
                              std::span<const Limits> limits, std::span<Trajectory> out,
                              double& duration) noexcept {
@@ -1228,46 +1314,100 @@ Status generate_synchronized(std::span<const State> starts, std::span<const doub
                              std::span<Trajectory> out, SyncResult& result) noexcept {
   const std::size_t n = starts.size();
   if (n > kMaxAxes) return {Result::CapacityExceeded, "axes", static_cast<double>(n)};
-  if (targets.size() != n || limits.size() != n || out.size() != n) {
+  if (targets.size() != n || limits.size() != n || out.size() != n ||
+      (!options.ranges.empty() && options.ranges.size() != n)) {
     return {Result::CapacityExceeded, "axes (span sizes differ)", static_cast<double>(n)};
   }
   if (Status s = validate_time_step(options.time_step); !s.ok()) return s;
+  const bool ranged = !options.ranges.empty();
   std::array<AxisPlan, kMaxAxes> plans;
   double common = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     Status s = plan_axis(starts[i], targets[i], limits[i], plans[i]);
+    if (s.ok() && ranged) s = validate(options.ranges[i], targets[i]);
     if (!s.ok()) {
       s.axis = static_cast<int>(i);
       return s;
     }
     common = std::max(common, plans[i].t_optimal);
   }
+  // Scratch trajectories (the output is written only on success, or with the full stops).
+  std::array<Trajectory, kMaxAxes> scratch;
+  const auto leaves_range = [&](std::size_t i, const Trajectory& t) {
+    double reached = 0.0;
+    return ranged && *range_exceeded(t, options.ranges[i], reached) != '\0';
+  };
   if (options.phase) {
     double phase_duration = 0.0;
-    if (phase_synchronize(starts, targets, limits, options.time_step, out, phase_duration)) {
+    bool inside = phase_synchronize(starts, targets, limits, options.time_step,
+                                    std::span(scratch).first(n), phase_duration);
+    for (std::size_t i = 0; inside && i < n; ++i) inside = !leaves_range(i, scratch[i]);
+    if (inside) {
+      for (std::size_t i = 0; i < n; ++i) out[i] = scratch[i];
       result = {phase_duration, SyncMode::Phase};
       return {};
     }
   }
   // The slowest axis sets the duration (eq. 4.23), rounded up to the time step; every axis can
-  // meet it (stretch_axis).
-  common = discrete_duration(common, options.time_step);
-  if (Status s = duration_status(common); !s.ok()) return s;
+  // meet it (stretch_axis). With position ranges, an axis whose profile leaves its range stops
+  // first, then moves from rest (StopFirst); when that takes longer, the duration grows and the
+  // axes are solved again (at most once more per axis).
   std::array<Pieces, kMaxAxes> pieces;
   std::array<ProfileInfo, kMaxAxes> infos;
-  for (std::size_t i = 0; i < n; ++i) {
-    Status s = stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
-    if (!s.ok()) {
-      s.axis = static_cast<int>(i);
-      return s;
+  std::array<StopFirst, kMaxAxes> stop_first;
+  std::array<bool, kMaxAxes> stops{};
+  common = discrete_duration(common, options.time_step);
+  for (std::size_t pass = 0;; ++pass) {
+    if (Status s = duration_status(common); !s.ok()) return s;
+    bool grown = false;
+    for (std::size_t i = 0; i < n;) {
+      Status s = stops[i] ? stop_then_move(stop_first[i], targets[i], limits[i], common, pieces[i],
+                                           infos[i])
+                          : stretch_axis(plans[i], targets[i], limits[i], common, pieces[i],
+                                         infos[i]);
+      if (s.ok()) s = capacity_status(pieces[i]);
+      if (!s.ok()) {
+        s.axis = static_cast<int>(i);
+        return s;
+      }
+      if (ranged) emit(starts[i], targets[i], pieces[i], infos[i], scratch[i]);
+      if (!ranged || !leaves_range(i, scratch[i])) {
+        ++i;
+        continue;
+      }
+      const char* field = "";
+      double reached = 0.0;
+      if (stops[i] || pass > n ||
+          !plan_stop_first(starts[i], limits[i], options.ranges[i], stop_first[i], scratch[i],
+                           field, reached)) {
+        if (stops[i] || pass > n) return {Result::NoSolution, "q_max", reached, static_cast<int>(i)};
+        // No stop stays inside: every axis stops (the full stop, the one that goes least far).
+        result = {0.0, SyncMode::Time};
+        for (std::size_t k = 0; k < n; ++k) {
+          if (Status stop = generate_full_stop(starts[k], limits[k], out[k]); !stop.ok()) {
+            stop.axis = static_cast<int>(k);  // (validated above: not expected)
+            return stop;
+          }
+          result.duration = std::max(result.duration, out[k].duration());
+        }
+        return {Result::PositionLimit, field, reached, static_cast<int>(i)};
+      }
+      stops[i] = true;
+      Pieces fastest;
+      ProfileInfo info;
+      if (Status m = stop_then_move(stop_first[i], targets[i], limits[i], 0.0, fastest, info);
+          !m.ok()) {
+        m.axis = static_cast<int>(i);
+        return m;
+      }
+      const double needed = discrete_duration(fastest.total_time(), options.time_step);
+      if (needed > common) {
+        common = needed;
+        grown = true;
+      }
+      // (the same axis is solved again, now stopping first)
     }
-  }
-  // Every axis solved: only now is the output written (it is left untouched on error).
-  for (std::size_t i = 0; i < n; ++i) {
-    if (Status s = capacity_status(pieces[i]); !s.ok()) {
-      s.axis = static_cast<int>(i);
-      return s;
-    }
+    if (!grown) break;
   }
   for (std::size_t i = 0; i < n; ++i) emit(starts[i], targets[i], pieces[i], infos[i], out[i]);
   result = {common, options.phase ? SyncMode::TimeFallback : SyncMode::Time};

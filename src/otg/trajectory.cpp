@@ -118,6 +118,35 @@ double Trajectory::max_abs_velocity() const noexcept {
   return best;
 }
 
+void Trajectory::position_extremes(double& lowest, double& highest) const noexcept {
+  lowest = std::min(start_.p, end_.p);
+  highest = std::max(start_.p, end_.p);
+  const auto note = [&](double p) {
+    lowest = std::min(lowest, p);
+    highest = std::max(highest, p);
+  };
+  for (std::size_t i = 0; i < count_; ++i) {
+    const Segment& s = segments_[i];
+    note(integrate(s.p, s.v, s.a, s.j, s.duration).p);
+    // Interior extrema: v + a t + j t^2 / 2 = 0.
+    double roots[2];
+    int n = 0;
+    if (s.j != 0.0) {
+      const double disc = s.a * s.a - 2.0 * s.j * s.v;
+      if (disc >= 0.0) {
+        const double r = std::sqrt(disc);
+        roots[n++] = (-s.a + r) / s.j;
+        roots[n++] = (-s.a - r) / s.j;
+      }
+    } else if (s.a != 0.0) {
+      roots[n++] = -s.v / s.a;
+    }
+    for (int k = 0; k < n; ++k) {
+      if (roots[k] > 0.0 && roots[k] < s.duration) note(integrate(s.p, s.v, s.a, s.j, roots[k]).p);
+    }
+  }
+}
+
 double Trajectory::max_abs_acceleration() const noexcept {
   double best = std::fabs(start_.a);
   for (std::size_t i = 0; i < count_; ++i) {

@@ -44,6 +44,16 @@ Status validate(const State& start, double target, const Limits& limits) noexcep
   return validate(limits);
 }
 
+Status validate(const PositionRange& range, double target) noexcept {
+  for (const auto& [field, value] : {std::pair{"q_min", range.q_min}, std::pair{"q_max", range.q_max}}) {
+    if (Status s = check_value(field, value, false); !s.ok()) return s;
+  }
+  if (!(range.q_min <= range.q_max)) return {Result::OutsideRange, "q_min", range.q_min};
+  if (!(target >= range.q_min)) return {Result::OutsideRange, "target", target};
+  if (!(target <= range.q_max)) return {Result::OutsideRange, "target", target};
+  return {};
+}
+
 std::string describe(const Status& status) {
   if (status.ok()) return "ok";
   char value[48];
@@ -59,6 +69,13 @@ std::string describe(const Status& status) {
     case Result::InvalidDuration: what = " is not a feasible duration"; break;
     case Result::CapacityExceeded: what = " exceeds the fixed storage"; break;
     case Result::NoSolution: what = ": no solution found (numerical safeguard)"; break;
+    case Result::OutsideRange:
+      what = " is outside the position range (or the range is empty: q_min > q_max)";
+      break;
+    case Result::PositionLimit:
+      what = " is reached: the start cannot stop inside the position range (the output is the "
+             "full stop)";
+      break;
     case Result::Ok: break;
   }
   return where + status.field + " = " + value + what;

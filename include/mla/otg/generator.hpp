@@ -99,6 +99,13 @@ struct SyncOptions {
   // different limits). Otherwise the move is time-synchronized and SyncMode::TimeFallback
   // reported. Collinearity is accepted to 1e-12 of the largest velocity / acceleration.
   bool phase = false;
+  // Position ranges, one per axis (empty: none). Every axis' trajectory then stays inside its
+  // range: an axis whose profile would leave it (a moving start that overshoots) first makes
+  // its full stop, then the move from rest, and the common duration grows when that takes longer.
+  // A phase-synchronized move that would leave a range is time-synchronized instead
+  // (TimeFallback). When an axis cannot stop inside its range, every axis is given its full stop
+  // and Result::PositionLimit is returned for that axis (see types.hpp).
+  std::span<const PositionRange> ranges{};
 };
 
 struct SyncResult {
@@ -112,7 +119,18 @@ struct SyncResult {
                                            const Limits& limits, double time_step,
                                            Trajectory& out) noexcept;
 
-// generate_synchronized with options (discrete durations, phase synchronization).
+// Time-optimal trajectory that stays inside `range` [q_min, q_max] (the move and the recovery
+// stage). When the time-optimal profile would leave it (a moving start that overshoots), the full
+// stop then the time-optimal move from rest (not time-optimal overall, but inside). When even the
+// full stop leaves the range (or the start is outside it): Result::PositionLimit with the full stop
+// written to `out`, the stop that goes least far beyond the limit. A target outside the range, or
+// an empty range, is Result::OutsideRange (output untouched).
+[[nodiscard]] Status generate_time_optimal(const State& start, double target,
+                                           const Limits& limits, const PositionRange& range,
+                                           Trajectory& out) noexcept;
+
+// generate_synchronized with options (discrete durations, phase synchronization, position
+// ranges); a single axis is a synchronized move of one axis.
 [[nodiscard]] Status generate_synchronized(std::span<const State> starts,
                                            std::span<const double> targets,
                                            std::span<const Limits> limits,

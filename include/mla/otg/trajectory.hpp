@@ -82,6 +82,9 @@ class Trajectory {
   [[nodiscard]] double max_abs_velocity() const noexcept;
   [[nodiscard]] double max_abs_acceleration() const noexcept;
   [[nodiscard]] double max_abs_jerk() const noexcept;
+  // Lowest and highest position over the whole trajectory (exact: the extrema inside a segment,
+  // where the velocity is zero, are included).
+  void position_extremes(double& lowest, double& highest) const noexcept;
 
   // --- construction (used by the generators) ---
   void reset(const State& start) noexcept;

@@ -45,13 +45,26 @@ enum class Result : int {
   InvalidDuration = -4,   // a requested duration is negative, not finite, or too short
   CapacityExceeded = -5,  // more axes or segments than the fixed storage holds
   NoSolution = -6,        // the numerical safeguards failed (should not happen; reported)
+  OutsideRange = -7,      // a position range is empty (q_min > q_max) or the target is outside
+  // The start cannot stop inside its position range [q_min, q_max] (or is outside it): the
+  // output is NOT left untouched but holds the safest alternative, the full stop (the stop that
+  // goes least far); `value` is the position it reaches beyond the limit named by `field`.
+  PositionLimit = -8,
 };
+
 
 // Bounds on accepted magnitudes, so that no intermediate quantity overflows or loses all
 // precision: positions and limits up to 1e9, limits down to 1e-9, durations up to 1e9 s.
 inline constexpr double kMaxMagnitude = 1e9;
 inline constexpr double kMinLimit = 1e-9;
 inline constexpr double kMaxDuration = 1e9;
+
+// Position range [q_min, q_max] of an axis (a joint's travel, the axis' units: m or rad); the
+// default is every accepted position.
+struct PositionRange {
+  double q_min = -kMaxMagnitude;
+  double q_max = kMaxMagnitude;
+};
 
 // A calculation's result with the offending input named (a static string: "v_max", "target",
 // "start.a", ...) and its value, so that the caller can report exactly what was wrong.
@@ -71,5 +84,8 @@ struct [[nodiscard]] Status {
 // Checks a start state, a target and limits; returns the first problem found.
 [[nodiscard]] Status validate(const State& start, double target, const Limits& limits) noexcept;
 [[nodiscard]] Status validate(const Limits& limits) noexcept;
+// Checks a position range (finite, within kMaxMagnitude, q_min <= q_max) and that the target lies
+// in it.
+[[nodiscard]] Status validate(const PositionRange& range, double target) noexcept;
 
 }  // namespace mla::otg

@@ -1,5 +1,6 @@
 // `mla otg`: the trajectory generator's jobs.
-//   mla otg batch [--sync]   CSV problems on stdin -> CSV results on stdout (a contract)
+//   mla otg batch [--sync] [--phase] [--step S]   CSV problems on stdin -> CSV results on stdout
+//                            (a contract; optional qmin,qmax columns: position ranges)
 //   mla otg plot --out DIR   the showcase figures (thesis Fig. 4.3 example, 7-axis sync, ...)
 #include <algorithm>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_flags.hpp"
 #include "command_registry.hpp"
 #include "mla/otg/batch_csv.hpp"
 #include "mla/otg/filtered.hpp"
@@ -74,7 +76,8 @@ Measured measure(const Trajectory& t) {
 std::string describe_for_csv(Status status) {
   static const std::pair<const char*, const char*> columns[] = {
       {"start.p", "p0"}, {"start.v", "v0"}, {"start.a", "a0"}, {"v_max", "vmax"},
-      {"a_max", "amax"}, {"d_max", "dmax"}, {"j_max", "jmax"}};
+      {"a_max", "amax"}, {"d_max", "dmax"}, {"j_max", "jmax"}, {"q_min", "qmin"},
+      {"q_max", "qmax"}, {"time_step", "--step"}};
   for (const auto& [field, column] : columns) {
     if (std::string(status.field) == field) status.field = column;
   }
@@ -94,20 +97,28 @@ double median_ns(F&& calculation) {
   return ns[2];
 }
 
-void print_error(std::ostream& out, const BatchProblem& row, int axis, const std::string& error) {
-  out << csv_field(row.case_id) << ',' << axis << ",,,,,,,,," << csv_field(error) << '\n';
+void print_error(std::ostream& out, const BatchProblem& row, int axis, const std::string& error,
+                 bool mode_column = false) {
+  out << csv_field(row.case_id) << ',' << axis << ",,,,,,,,," << csv_field(error)
+      << (mode_column ? "," : "") << '\n';
 }
 
+// The options of `mla otg batch` beyond --sync.
+struct BatchOptions {
+  double step = 0.0;   // --step [s]: durations a multiple of it (0: none)
+  bool phase = false;  // --phase: phase synchronization (a sync_mode column is added)
+};
+
 void print_result(std::ostream& out, const BatchProblem& row, int axis, const Trajectory& t,
-                  double duration, double calc_ns) {
+                  double duration, double calc_ns, const char* mode) {
   const Measured m = measure(t);
   out << csv_field(row.case_id) << ',' << axis << ',' << number(duration) << ','
       << number(m.end.p) << ',' << number(m.end.v) << ',' << number(m.end.a) << ','
       << number(m.max_v) << ',' << number(m.max_a) << ',' << number(m.max_j) << ','
-      << number(std::round(calc_ns)) << ",\n";
+      << number(std::round(calc_ns)) << ',' << (mode ? std::string(",") + mode : "") << '\n';
 }
 
-int run_batch(bool sync, std::istream& in, std::ostream& out) {
+int run_batch(bool sync, const BatchOptions& options, std::istream& in, std::ostream& out) {
   // The whole input is parsed (and refused on its first malformed line) before any solve.
   std::vector<BatchProblem> rows;
   try {
@@ -117,19 +128,28 @@ int run_batch(bool sync, std::istream& in, std::ostream& out) {
     std::cerr << "mla otg batch: " << e.what() << '\n';
     return 2;
   }
-  out << kOutputHeader << '\n';
+  out << kOutputHeader << (options.phase ? ",sync_mode" : "") << '\n';
   if (!sync) {
     for (const BatchProblem& row : rows) {
       Trajectory t;
       Status status;
+      SyncResult result;
+      const SyncOptions single{.time_step = options.step,
+                               .ranges = row.has_range ? std::span(&row.range, 1)
+                                                       : std::span<const PositionRange>{}};
       const double ns = median_ns([&] {
-        status = generate_time_optimal(row.start, row.target, row.limits, t);
+        status = options.step > 0.0 || row.has_range
+                     ? generate_synchronized(std::span(&row.start, 1), std::span(&row.target, 1),
+                                             std::span(&row.limits, 1), single,
+                                             std::span(&t, 1), result)
+                     : generate_time_optimal(row.start, row.target, row.limits, t);
       });
+      status.axis = -1;  // one axis per row: the line names it
       if (!status.ok()) {
         print_error(out, row, 0,
                     "line " + std::to_string(row.line) + ": " + describe_for_csv(status));
       } else {
-        print_result(out, row, 0, t, t.duration(), ns);
+        print_result(out, row, 0, t, t.duration(), ns, nullptr);
       }
     }
     return 0;
@@ -151,18 +171,23 @@ int run_batch(bool sync, std::istream& in, std::ostream& out) {
     std::vector<State> starts;
     std::vector<double> targets;
     std::vector<Limits> limits;
+    std::vector<PositionRange> ranges;
     for (const BatchProblem* r : group) {
       starts.push_back(r->start);
       targets.push_back(r->target);
       limits.push_back(r->limits);
+      if (r->has_range) ranges.push_back(r->range);
     }
     std::vector<Trajectory> trajectories(group.size());
-    double duration = 0.0;
+    SyncResult result;
     double ns = 0.0;
     if (error.empty()) {
       Status status;
+      const SyncOptions sync_options{.time_step = options.step, .phase = options.phase,
+                                     .ranges = ranges};
       ns = median_ns([&] {
-        status = generate_synchronized(starts, targets, limits, trajectories, duration);
+        status = generate_synchronized(starts, targets, limits, sync_options, trajectories,
+                                       result);
       });
       if (!status.ok()) {
         const int axis = std::max(status.axis, 0);
@@ -171,9 +196,10 @@ int run_batch(bool sync, std::istream& in, std::ostream& out) {
     }
     for (std::size_t k = 0; k < group.size(); ++k) {
       if (!error.empty()) {
-        print_error(out, *group[k], static_cast<int>(k), error);
+        print_error(out, *group[k], static_cast<int>(k), error, options.phase);
       } else {
-        print_result(out, *group[k], static_cast<int>(k), trajectories[k], duration, ns);
+        print_result(out, *group[k], static_cast<int>(k), trajectories[k], result.duration, ns,
+                     options.phase ? to_string(result.mode) : nullptr);
       }
     }
   }
@@ -360,16 +386,30 @@ mla::cli::CommandRegistration reg{
     [](CLI::App& app) {
       app.require_subcommand(1);
       auto sync = std::make_shared<bool>(false);
+      auto options = std::make_shared<BatchOptions>();
       auto out_dir = std::make_shared<std::string>("results/otg");
       CLI::App* batch = app.add_subcommand(
           "batch", std::string("solve CSV problems from stdin (header ") + kBatchHeader +
                        "), results as CSV on stdout (header " + kOutputHeader + ")");
       batch->add_flag("--sync", *sync,
                       "rows sharing a case form one synchronized multi-axis problem");
+      batch->add_flag("--phase", options->phase,
+                      "with --sync: phase synchronization (one straight line in joint space) "
+                      "when the starts are collinear with the move, else time synchronization; "
+                      "adds a sync_mode column (time, phase, time-fallback)");
+      mla::cli::add_number(*batch, "--step", options->step, {kMinLimit, kMaxDuration},
+                           "durations a multiple of this time step [s] (e.g. 0.03, the PLC "
+                           "cycle); default: none");
       CLI::App* plot = app.add_subcommand("plot", "write the showcase figures (SVG)");
       plot->add_option("--out", *out_dir, "output folder")->capture_default_str();
       return std::function<int()>([=]() -> int {
-        if (batch->parsed()) return run_batch(*sync, std::cin, std::cout);
+        if (batch->parsed()) {
+          if (options->phase && !*sync) {
+            std::cerr << "mla otg batch: --phase needs --sync\n";
+            return 2;
+          }
+          return run_batch(*sync, *options, std::cin, std::cout);
+        }
         if (plot->parsed()) return run_plot(*out_dir);
         return 1;
       });

@@ -10,8 +10,8 @@
 namespace mla::otg {
 namespace {
 
-constexpr std::array<const char*, 9> kColumns = {"case", "p0",   "v0",   "a0",  "target",
-                                                 "vmax", "amax", "dmax", "jmax"};
+constexpr std::array<const char*, 11> kColumns = {"case", "p0",   "v0",   "a0",   "target", "vmax",
+                                                  "amax", "dmax", "jmax", "qmin", "qmax"};
 
 std::string_view trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -24,20 +24,21 @@ std::string_view trim(std::string_view s) {
   throw std::invalid_argument("line " + std::to_string(line) + ": " + what);
 }
 
-BatchProblem parse_line(std::string_view line, int number) {
+BatchProblem parse_line(std::string_view line, int number, std::size_t columns) {
   std::array<std::string_view, kColumns.size()> fields;
   std::size_t count = 0, begin = 0;
   for (;;) {
     const std::size_t comma = line.find(',', begin);
     const std::string_view field =
         trim(line.substr(begin, comma == std::string_view::npos ? line.npos : comma - begin));
-    if (count < fields.size()) fields[count] = field;
+    if (count < columns) fields[count] = field;
     ++count;
     if (comma == std::string_view::npos) break;
     begin = comma + 1;
   }
-  if (count != fields.size()) {
-    refuse(number, "expected " + std::to_string(fields.size()) + " fields (" + kBatchHeader +
+  if (count != columns) {
+    refuse(number, "expected " + std::to_string(columns) + " fields (" +
+                       (columns == kColumns.size() ? kBatchHeaderWithRange : kBatchHeader) +
                        "), got " + std::to_string(count));
   }
   BatchProblem p;
@@ -50,8 +51,8 @@ BatchProblem parse_line(std::string_view line, int number) {
     }
   }
   p.case_id = std::string(id);
-  std::array<double, 8> values{};
-  for (std::size_t i = 1; i < fields.size(); ++i) {
+  std::array<double, kColumns.size() - 1> values{};
+  for (std::size_t i = 1; i < columns; ++i) {
     const std::optional<double> value = core::parse_double(fields[i]);
     if (!value) {
       refuse(number, std::string(kColumns[i]) + " = '" + core::printable(fields[i]) +
@@ -62,6 +63,10 @@ BatchProblem parse_line(std::string_view line, int number) {
   p.start = {values[0], values[1], values[2]};
   p.target = values[3];
   p.limits = {.v_max = values[4], .a_max = values[5], .d_max = values[6], .j_max = values[7]};
+  if (columns == kColumns.size()) {
+    p.has_range = true;
+    p.range = {values[8], values[9]};
+  }
   return p;
 }
 
@@ -71,6 +76,7 @@ std::vector<BatchProblem> parse_batch_csv(std::string_view text) {
   std::vector<BatchProblem> problems;
   int number = 0;
   bool header = true;
+  std::size_t columns = 0;
   while (!text.empty()) {
     const std::size_t end = text.find('\n');
     const std::string_view line = text.substr(0, end);
@@ -81,15 +87,19 @@ std::vector<BatchProblem> parse_batch_csv(std::string_view text) {
       for (const char c : line) {
         if (c != ' ' && c != '\t' && c != '\r') compact += c;
       }
-      if (compact != kBatchHeader) {
+      if (compact == kBatchHeader) {
+        columns = kColumns.size() - 2;
+      } else if (compact == kBatchHeaderWithRange) {
+        columns = kColumns.size();
+      } else {
         refuse(number, "header is '" + core::printable(trim(line), 80) + "'; expected '" +
-                           kBatchHeader + "'");
+                           kBatchHeader + "' (or with ',qmin,qmax')");
       }
       header = false;
       continue;
     }
     if (trim(line).empty()) continue;
-    problems.push_back(parse_line(line, number));
+    problems.push_back(parse_line(line, number, columns));
   }
   if (header) throw std::invalid_argument(std::string("empty input; expected the header '") +
                                           kBatchHeader + "'");

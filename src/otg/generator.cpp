@@ -1296,8 +1296,11 @@ Status generate_time_optimal(const State& start, double target, const Limits& li
                              const PositionRange& range, Trajectory& out) noexcept {
   const std::span<const PositionRange> ranges(&range, 1);
   SyncResult result;
-  return generate_synchronized(std::span(&start, 1), std::span(&target, 1), std::span(&limits, 1),
-                               SyncOptions{.ranges = ranges}, std::span(&out, 1), result);
+  Status s = generate_synchronized(std::span(&start, 1), std::span(&target, 1),
+                                   std::span(&limits, 1), SyncOptions{.ranges = ranges},
+                                   std::span(&out, 1), result);
+  s.axis = -1;  // a single-axis problem
+  return s;
 }
 
 Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,

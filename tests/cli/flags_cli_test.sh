@@ -38,6 +38,7 @@ declare -A flags=(
   ["calib identify"]="--tool-point --loss-scale-mm --max-iterations"
   ["calib select-poses"]="--count --tool-point"
   ["calib simulate"]="--poses --validation-poses --seed --deviation-scale"
+  ["otg batch"]="--step"
 )
 checked=0
 for sub in "${!flags[@]}"; do

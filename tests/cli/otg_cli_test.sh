@@ -81,6 +81,36 @@ assert abs(float(b[0]["duration"]) - 2.0) < 1e-12 and abs(float(b[1]["p_end"]) -
 print("sync stop-and-hold ok")
 PY
 
+# 2c. Discrete durations, phase synchronization, position ranges.
+"$mla" otg batch --sync --phase --step 0.03 < "$work/sync.csv" > "$work/sync3_out.csv"
+printf 'case,p0,v0,a0,target,vmax,amax,dmax,jmax,qmin,qmax\nin,0,1,0,0.3,1,2,2,10,-1,0.4\nout,0,1,0,0.3,1,2,2,10,-1,0.31\nbad,0,0,0,2,1,2,2,10,-1,1\n' \
+  | "$mla" otg batch > "$work/range_out.csv"
+/usr/bin/python3 - "$work/sync3_out.csv" "$work/range_out.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+m = [r for r in rows if r["case"] == "m"]
+assert {r["sync_mode"] for r in m} == {"time-fallback"}, m  # axis 2 moves: not collinear
+solo = [r for r in rows if r["case"] == "solo"]
+assert solo[0]["sync_mode"] == "phase", solo
+for r in rows:
+    k = float(r["duration"]) / 0.03
+    assert abs(k - round(k)) < 1e-9, r
+ranged = {r["case"]: r for r in csv.DictReader(open(sys.argv[2]))}
+assert ranged["in"]["error"] == "" and abs(float(ranged["in"]["p_end"]) - 0.3) < 1e-9, ranged
+assert "qmax" in ranged["out"]["error"] and "cannot stop inside" in ranged["out"]["error"], ranged
+assert "target" in ranged["bad"]["error"] and "position range" in ranged["bad"]["error"], ranged
+print("step, phase, ranges ok")
+PY
+if "$mla" otg batch --phase < "$work/sync.csv" > /dev/null 2> "$work/err.txt"; then
+  fail "--phase without --sync accepted"
+fi
+grep -q -- "--phase needs --sync" "$work/err.txt" || fail "--phase message: $(cat "$work/err.txt")"
+h11='case,p0,v0,a0,target,vmax,amax,dmax,jmax,qmin,qmax\n'
+if printf "${h11}a,0,0,0,1,1,1,1,1,0,1e\n" | "$mla" otg batch > /dev/null 2> "$work/err.txt"; then
+  fail "qmax '1e' accepted"
+fi
+grep -qF "line 2: qmax = '1e' is not a decimal number" "$work/err.txt" || fail "qmax message"
+
 # 3. Malformed input is refused before any work (exit 2, nothing on stdout), naming the line,
 #    the field and the value, binary bytes escaped.
 refused() {  # refused INPUT EXPECTED_MESSAGE

@@ -77,10 +77,27 @@ TEST(BatchCsv, RefusesAMissingOrWrongHeader) {
   EXPECT_EQ(error_of(""), "empty input; expected the header 'case,p0,v0,a0,target,vmax,amax,"
                           "dmax,jmax'");
   EXPECT_EQ(error_of("a,b,c\n"),
-            "line 1: header is 'a,b,c'; expected 'case,p0,v0,a0,target,vmax,amax,dmax,jmax'");
+            "line 1: header is 'a,b,c'; expected 'case,p0,v0,a0,target,vmax,amax,dmax,jmax' "
+            "(or with ',qmin,qmax')");
   EXPECT_EQ(error_of("\xef\xbb\xbf" + kHeader),
             "line 1: header is '\\xEF\\xBB\\xBFcase,p0,v0,a0,target,vmax,amax,dmax,jmax'; "
-            "expected 'case,p0,v0,a0,target,vmax,amax,dmax,jmax'");
+            "expected 'case,p0,v0,a0,target,vmax,amax,dmax,jmax' (or with ',qmin,qmax')");
+}
+
+TEST(BatchCsv, ReadsPositionRangeColumns) {
+  const std::string header = std::string(kBatchHeaderWithRange) + "\n";
+  const auto problems = parse_batch_csv(header + "a,0,0,0,1,1,1,1,1,-0.5,2\n");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_TRUE(problems[0].has_range);
+  EXPECT_EQ(problems[0].range.q_min, -0.5);
+  EXPECT_EQ(problems[0].range.q_max, 2.0);
+  EXPECT_FALSE(parse_batch_csv(kHeader + "a,0,0,0,1,1,1,1,1\n")[0].has_range);
+  EXPECT_EQ(error_of(header + "a,0,0,0,1,1,1,1,1,-0.5,0x2\n"),
+            "line 2: qmax = '0x2' is not a decimal number");
+  EXPECT_EQ(error_of(header + "a,0,0,0,1,1,1,1,1,nan,2\n"),
+            "line 2: qmin = 'nan' is not a decimal number");
+  EXPECT_EQ(error_of(header + "a,0,0,0,1,1,1,1,1\n"),
+            "line 2: expected 11 fields (case,p0,v0,a0,target,vmax,amax,dmax,jmax,qmin,qmax), got 9");
 }
 
 }  // namespace

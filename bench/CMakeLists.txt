@@ -20,3 +20,10 @@ if(TARGET mla::calib)
   target_link_libraries(calib_tools_bench PRIVATE mla::calib mla::core benchmark::benchmark
                         benchmark::benchmark_main)
 endif()
+# The trajectory generator's calculation time per category of problem (docs/results.md).
+if(TARGET mla::otg)
+  add_executable(otg_categories_bench otg_categories_bench.cpp)
+  target_compile_options(otg_categories_bench PRIVATE ${MLA_WARNINGS})
+  target_link_libraries(otg_categories_bench PRIVATE mla::otg mla::core benchmark::benchmark
+                        benchmark::benchmark_main)
+endif()

@@ -1,5 +1,6 @@
 // The trajectory generator's calculation time per category of problem (docs/results.md):
-//   build/bench/otg_categories_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/bench/otg_categories_bench --benchmark_repetitions=5
+//     --benchmark_report_aggregates_only=true
 // Axis classes: generic SI axes (limits log-uniform over v 0.05-20, a 0.05-50, j 0.05-500, as the
 // tests' random cases), the scaled (OLAF) and the full-scale (DCMA) arm in degrees (the limits of
 // joints 1-3 of Table 5.5 of the thesis, positions within the joints' travel), a fast robot

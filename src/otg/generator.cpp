@@ -1312,6 +1312,111 @@ Status generate_synchronized(std::span<const State> starts, std::span<const doub
   return s;
 }
 
+namespace {
+
+// generate_synchronized with phase synchronization or position ranges, after every axis is
+// planned (`common`: the slowest optimum). Its scratch storage (16 trajectories and stop plans)
+// is kept out of the plain case's stack frame.
+[[gnu::noinline]] Status synchronize_extended(std::span<const State> starts,
+                                              std::span<const double> targets,
+                                              std::span<const Limits> limits,
+                                              const SyncOptions& options,
+                                              std::array<AxisPlan, kMaxAxes>& plans, double common,
+                                              std::span<Trajectory> out,
+                                              SyncResult& result) noexcept {
+  const std::size_t n = starts.size();
+  const bool ranged = !options.ranges.empty();
+  // Scratch trajectories (the output is written only on success, or with the full stops).
+  struct Scratch {
+    std::array<Trajectory, kMaxAxes> trajectories;
+    std::array<StopFirst, kMaxAxes> stop_first;
+  } scratch;
+  Scratch* extra = &scratch;
+
+  const auto leaves_range = [&](std::size_t i, const Trajectory& t) {
+    double reached = 0.0;
+    return ranged && *range_exceeded(t, options.ranges[i], reached) != '\0';
+  };
+  if (options.phase) {
+    double phase_duration = 0.0;
+    bool inside = phase_synchronize(starts, targets, limits, options.time_step,
+                                    std::span(extra->trajectories).first(n), phase_duration);
+    for (std::size_t i = 0; inside && i < n; ++i) inside = !leaves_range(i, extra->trajectories[i]);
+    if (inside) {
+      for (std::size_t i = 0; i < n; ++i) out[i] = extra->trajectories[i];
+      result = {phase_duration, SyncMode::Phase};
+      return {};
+    }
+  }
+  // The slowest axis sets the duration (eq. 4.23), rounded up to the time step; every axis can
+  // meet it (stretch_axis). With position ranges, an axis whose profile leaves its range stops
+  // first, then moves from rest (StopFirst); when that takes longer, the duration grows and the
+  // axes are solved again (at most once more per axis).
+  std::array<Pieces, kMaxAxes> pieces;
+  std::array<ProfileInfo, kMaxAxes> infos;
+  std::array<bool, kMaxAxes> stops{};
+  common = discrete_duration(common, options.time_step);
+  for (std::size_t pass = 0;; ++pass) {
+    if (Status s = duration_status(common); !s.ok()) return s;
+    bool grown = false;
+    for (std::size_t i = 0; i < n;) {
+      Status s = stops[i]
+                     ? stop_then_move(extra->stop_first[i], targets[i], limits[i], common,
+                                      pieces[i], infos[i])
+                     : stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
+      if (s.ok()) s = capacity_status(pieces[i]);
+      if (!s.ok()) {
+        s.axis = static_cast<int>(i);
+        return s;
+      }
+      if (ranged) emit(starts[i], targets[i], pieces[i], infos[i], extra->trajectories[i]);
+      if (!ranged || !leaves_range(i, extra->trajectories[i])) {
+        ++i;
+        continue;
+      }
+      const char* field = "";
+      double reached = 0.0;
+      if (stops[i] || pass > n ||
+          !plan_stop_first(starts[i], limits[i], options.ranges[i], extra->stop_first[i],
+                           extra->trajectories[i], field, reached)) {
+        if (stops[i] || pass > n)
+          return {Result::NoSolution, "q_max", reached, static_cast<int>(i)};
+        // No stop stays inside: every axis stops (the full stop, the one that goes least far).
+        result = {0.0, SyncMode::Time};
+        for (std::size_t k = 0; k < n; ++k) {
+          if (Status stop = generate_full_stop(starts[k], limits[k], out[k]); !stop.ok()) {
+            stop.axis = static_cast<int>(k);  // (validated above: not expected)
+            return stop;
+          }
+          result.duration = std::max(result.duration, out[k].duration());
+        }
+        return {Result::PositionLimit, field, reached, static_cast<int>(i)};
+      }
+      stops[i] = true;
+      Pieces fastest;
+      ProfileInfo info;
+      if (Status m =
+              stop_then_move(extra->stop_first[i], targets[i], limits[i], 0.0, fastest, info);
+          !m.ok()) {
+        m.axis = static_cast<int>(i);
+        return m;
+      }
+      const double needed = discrete_duration(fastest.total_time(), options.time_step);
+      if (needed > common) {
+        common = needed;
+        grown = true;
+      }
+      // (the same axis is solved again, now stopping first)
+    }
+    if (!grown) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) emit(starts[i], targets[i], pieces[i], infos[i], out[i]);
+  result = {common, options.phase ? SyncMode::TimeFallback : SyncMode::Time};
+  return {};
+}
+
+}  // namespace
+
 Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,
                              std::span<const Limits> limits, const SyncOptions& options,
                              std::span<Trajectory> out, SyncResult& result) noexcept {
@@ -1334,86 +1439,26 @@ Status generate_synchronized(std::span<const State> starts, std::span<const doub
     }
     common = std::max(common, plans[i].t_optimal);
   }
-  // Scratch trajectories (the output is written only on success, or with the full stops).
-  std::array<Trajectory, kMaxAxes> scratch;
-  const auto leaves_range = [&](std::size_t i, const Trajectory& t) {
-    double reached = 0.0;
-    return ranged && *range_exceeded(t, options.ranges[i], reached) != '\0';
-  };
-  if (options.phase) {
-    double phase_duration = 0.0;
-    bool inside = phase_synchronize(starts, targets, limits, options.time_step,
-                                    std::span(scratch).first(n), phase_duration);
-    for (std::size_t i = 0; inside && i < n; ++i) inside = !leaves_range(i, scratch[i]);
-    if (inside) {
-      for (std::size_t i = 0; i < n; ++i) out[i] = scratch[i];
-      result = {phase_duration, SyncMode::Phase};
-      return {};
-    }
+  if (ranged || options.phase) {
+    return synchronize_extended(starts, targets, limits, options, plans, common, out, result);
   }
   // The slowest axis sets the duration (eq. 4.23), rounded up to the time step; every axis can
-  // meet it (stretch_axis). With position ranges, an axis whose profile leaves its range stops
-  // first, then moves from rest (StopFirst); when that takes longer, the duration grows and the
-  // axes are solved again (at most once more per axis).
+  // meet it (stretch_axis).
+  common = discrete_duration(common, options.time_step);
+  if (Status s = duration_status(common); !s.ok()) return s;
   std::array<Pieces, kMaxAxes> pieces;
   std::array<ProfileInfo, kMaxAxes> infos;
-  std::array<StopFirst, kMaxAxes> stop_first;
-  std::array<bool, kMaxAxes> stops{};
-  common = discrete_duration(common, options.time_step);
-  for (std::size_t pass = 0;; ++pass) {
-    if (Status s = duration_status(common); !s.ok()) return s;
-    bool grown = false;
-    for (std::size_t i = 0; i < n;) {
-      Status s = stops[i] ? stop_then_move(stop_first[i], targets[i], limits[i], common, pieces[i],
-                                           infos[i])
-                          : stretch_axis(plans[i], targets[i], limits[i], common, pieces[i],
-                                         infos[i]);
-      if (s.ok()) s = capacity_status(pieces[i]);
-      if (!s.ok()) {
-        s.axis = static_cast<int>(i);
-        return s;
-      }
-      if (ranged) emit(starts[i], targets[i], pieces[i], infos[i], scratch[i]);
-      if (!ranged || !leaves_range(i, scratch[i])) {
-        ++i;
-        continue;
-      }
-      const char* field = "";
-      double reached = 0.0;
-      if (stops[i] || pass > n ||
-          !plan_stop_first(starts[i], limits[i], options.ranges[i], stop_first[i], scratch[i],
-                           field, reached)) {
-        if (stops[i] || pass > n) return {Result::NoSolution, "q_max", reached, static_cast<int>(i)};
-        // No stop stays inside: every axis stops (the full stop, the one that goes least far).
-        result = {0.0, SyncMode::Time};
-        for (std::size_t k = 0; k < n; ++k) {
-          if (Status stop = generate_full_stop(starts[k], limits[k], out[k]); !stop.ok()) {
-            stop.axis = static_cast<int>(k);  // (validated above: not expected)
-            return stop;
-          }
-          result.duration = std::max(result.duration, out[k].duration());
-        }
-        return {Result::PositionLimit, field, reached, static_cast<int>(i)};
-      }
-      stops[i] = true;
-      Pieces fastest;
-      ProfileInfo info;
-      if (Status m = stop_then_move(stop_first[i], targets[i], limits[i], 0.0, fastest, info);
-          !m.ok()) {
-        m.axis = static_cast<int>(i);
-        return m;
-      }
-      const double needed = discrete_duration(fastest.total_time(), options.time_step);
-      if (needed > common) {
-        common = needed;
-        grown = true;
-      }
-      // (the same axis is solved again, now stopping first)
+  for (std::size_t i = 0; i < n; ++i) {
+    Status s = stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
+    if (s.ok()) s = capacity_status(pieces[i]);
+    if (!s.ok()) {
+      s.axis = static_cast<int>(i);
+      return s;
     }
-    if (!grown) break;
   }
+  // Every axis solved: only now is the output written (it is left untouched on error).
   for (std::size_t i = 0; i < n; ++i) emit(starts[i], targets[i], pieces[i], infos[i], out[i]);
-  result = {common, options.phase ? SyncMode::TimeFallback : SyncMode::Time};
+  result = {common, SyncMode::Time};
   return {};
 }
 

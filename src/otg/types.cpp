@@ -45,7 +45,8 @@ Status validate(const State& start, double target, const Limits& limits) noexcep
 }
 
 Status validate(const PositionRange& range, double target) noexcept {
-  for (const auto& [field, value] : {std::pair{"q_min", range.q_min}, std::pair{"q_max", range.q_max}}) {
+  for (const auto& [field, value] :
+       {std::pair{"q_min", range.q_min}, std::pair{"q_max", range.q_max}}) {
     if (Status s = check_value(field, value, false); !s.ok()) return s;
   }
   if (!(range.q_min <= range.q_max)) return {Result::OutsideRange, "q_min", range.q_min};

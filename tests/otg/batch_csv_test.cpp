@@ -96,8 +96,9 @@ TEST(BatchCsv, ReadsPositionRangeColumns) {
             "line 2: qmax = '0x2' is not a decimal number");
   EXPECT_EQ(error_of(header + "a,0,0,0,1,1,1,1,1,nan,2\n"),
             "line 2: qmin = 'nan' is not a decimal number");
-  EXPECT_EQ(error_of(header + "a,0,0,0,1,1,1,1,1\n"),
-            "line 2: expected 11 fields (case,p0,v0,a0,target,vmax,amax,dmax,jmax,qmin,qmax), got 9");
+  EXPECT_EQ(
+      error_of(header + "a,0,0,0,1,1,1,1,1\n"),
+      "line 2: expected 11 fields (case,p0,v0,a0,target,vmax,amax,dmax,jmax,qmin,qmax), got 9");
 }
 
 }  // namespace

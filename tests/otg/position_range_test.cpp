@@ -165,7 +165,8 @@ TEST(PositionRange, SynchronizedAxesStayInside) {
     for (std::size_t k = 0; k < axes; ++k) {
       long double lo = 0, hi = 0;
       sampled_extremes(out[k], starts[k], lo, hi);
-      const double tol = 1e-9 * std::max({1.0, std::fabs(ranges[k].q_min), std::fabs(ranges[k].q_max)});
+      const double tol =
+          1e-9 * std::max({1.0, std::fabs(ranges[k].q_min), std::fabs(ranges[k].q_max)});
       EXPECT_GE(lo, ranges[k].q_min - tol) << "problem " << i << " axis " << k;
       EXPECT_LE(hi, ranges[k].q_max + tol) << "problem " << i << " axis " << k;
       EXPECT_EQ(check_trajectory(out[k], starts[k], targets[k], stop_first_limits(limits[k]),

@@ -121,7 +121,8 @@ double line_deviation(const std::vector<Trajectory>& out, const std::vector<Stat
   const double T = out[ref].duration();
   std::vector<double> instants;
   for (int k = 0; k <= 400; ++k) instants.push_back(T * k / 400.0);
-  for (std::size_t s = 0; s < out[ref].segment_count(); ++s) instants.push_back(out[ref].segment(s).t0);
+  for (std::size_t s = 0; s < out[ref].segment_count(); ++s)
+    instants.push_back(out[ref].segment(s).t0);
   for (std::size_t i = 0; i < out.size(); ++i) {
     const double c = (targets[i] - starts[i].p) / d_ref;
     // (positions are absolute doubles: their rounding, an ulp of |p|, is not a deviation)
@@ -131,7 +132,8 @@ double line_deviation(const std::vector<Trajectory>& out, const std::vector<Stat
     for (double t : instants) {
       const Sample r = out[ref].at(t), x = out[i].at(t);
       const double dp = std::fabs((x.p - starts[i].p) - c * (r.p - starts[ref].p)) / scale;
-      const double dv = std::fabs(x.v - c * r.v) / (std::fabs(c) * out[ref].max_abs_velocity() + 1e-300);
+      const double dv =
+          std::fabs(x.v - c * r.v) / (std::fabs(c) * out[ref].max_abs_velocity() + 1e-300);
       const double da =
           std::fabs(x.a - c * r.a) / (std::fabs(c) * out[ref].max_abs_acceleration() + 1e-300);
       worst = std::max({worst, dp, c != 0.0 ? dv : 0.0, c != 0.0 ? da : 0.0});

@@ -27,3 +27,16 @@ if(TARGET mla::otg)
   target_link_libraries(otg_categories_bench PRIVATE mla::otg mla::core benchmark::benchmark
                         benchmark::benchmark_main)
 endif()
+# Optional side-by-side comparison with Ruckig, from its source tree (never a dependency):
+#   cmake -DMLA_RUCKIG_SOURCE=<dir> ... && cmake --build build --target otg_ruckig_compare
+set(MLA_RUCKIG_SOURCE "" CACHE PATH "A Ruckig source tree for bench/otg_ruckig_compare (optional)")
+if(MLA_RUCKIG_SOURCE AND TARGET mla::otg)
+  file(GLOB ruckig_sources ${MLA_RUCKIG_SOURCE}/src/ruckig/*.cpp)
+  list(FILTER ruckig_sources EXCLUDE REGEX "cloud_client")
+  add_library(mla_bench_ruckig STATIC ${ruckig_sources})
+  target_include_directories(mla_bench_ruckig SYSTEM PUBLIC ${MLA_RUCKIG_SOURCE}/include)
+  target_compile_features(mla_bench_ruckig PUBLIC cxx_std_17)
+  add_executable(otg_ruckig_compare otg_ruckig_compare.cpp)
+  target_compile_options(otg_ruckig_compare PRIVATE ${MLA_WARNINGS})
+  target_link_libraries(otg_ruckig_compare PRIVATE mla::otg mla::core mla_bench_ruckig)
+endif()

@@ -48,6 +48,15 @@ TEST(Allocation, GeneratorsAndSamplingAllocateNothing) {
     all_ok = all_ok &&
              generate_synchronized(starts, targets, limits, discrete_phase, sync, result).ok() &&
              result.mode == SyncMode::TimeFallback;
+    // Position ranges: inside, and the stop when it cannot stay inside.
+    const std::array<PositionRange, 3> ranges{PositionRange{-1.0, 2.5}, PositionRange{-1.5, 10.0},
+                                              PositionRange{-1.0, 1.0}};
+    all_ok = all_ok && generate_synchronized(starts, targets, limits,
+                                             SyncOptions{.ranges = ranges}, sync, result)
+                           .ok();
+    all_ok = all_ok && generate_time_optimal(starts[1], targets[1], kLimits,
+                                             PositionRange{-1.0, 1.05}, fixed)
+                               .result == Result::PositionLimit;
     all_ok = all_ok && generate_filtered(starts[2], 1.0, kLimits,
                                          {JerkPattern::SineSquared, 0.0, 0.0}, filtered)
                            .ok();

@@ -944,15 +944,6 @@ TimeFixedPlan* stretch_plan(AxisPlan& plan, double target, const Limits& limits)
 // does not fit (the duration, or `max_pieces`: the storage left beside the recovery stage).
 bool stop_hold_move(const Frame& f, double duration, int max_pieces, Pieces& body) noexcept;
 
-// The shortest duration of stop_hold_move (no hold), or infinity when it does not apply.
-double stop_hold_move_earliest(const Frame& f, int max_pieces) noexcept {
-  Pieces body;
-  if (!stop_hold_move(f, kMaxDuration, max_pieces, body)) return kInf;
-  double hold = 0.0;
-  for (int i = 0; i < body.count; ++i) hold = std::max(hold, body.jerk[i] == 0.0 ? body.duration[i] : 0.0);
-  return body.total_time() - hold;
-}
-
 bool stop_hold_move(const Frame& f, double duration, int max_pieces, Pieces& body) noexcept {
   const detail::StageMetrics stop = detail::first_stage_metrics(f.v0, f.a0, 0.0, f.J, f.A);
   const double room = cruise_room(f, 0.0);
@@ -978,8 +969,50 @@ bool stop_hold_move(const Frame& f, double duration, int max_pieces, Pieces& bod
   return true;
 }
 
+// The axis reaches its target before `duration` and holds it: the slowest profile of the
+// lowered-vr family that ends by then (the end of its upper region, cruise at the natural
+// velocity v_mid; ProfileType::TimeFixed), else the time-optimal profile (its type kept), then a
+// hold at rest on the target (info.hold_s). Used for
+// the durations no hold-free profile of the families above meets (a moving start whose target is
+// too close to stretch the motion without reversing): being at rest on the target at some
+// instant, an axis can be at rest there at any later one, so every duration from the optimum on
+// is feasible and the synchronization never has to wait beyond the slowest axis' optimum.
+void arrive_and_hold(AxisPlan& plan, double target, const Limits& limits, double duration,
+                     Pieces& pieces, ProfileInfo& info) noexcept {
+  const double recovery = plan.info.recovery_s;
+  TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
+  Pieces body;
+  double v = 0.0;
+  if (stretch && stretch->upper && stretch->v_mid > 0.0 &&
+      recovery + upper_region_end(*stretch) <= duration &&
+      cruise_room(stretch->frame, stretch->v_mid) >= 0.0) {
+    (void)stretched_duration(stretch->frame, stretch->v_mid, &body);
+    v = stretch->v_mid;
+  }
+  if (body.count > 0 && plan.details.recovery_count + body.count + 1 <=
+                            static_cast<int>(Trajectory::kMaxSegments)) {
+    pieces.count = 0;
+    for (int i = 0; i < plan.details.recovery_count; ++i) {
+      pieces.add(plan.optimal.duration[i], plan.optimal.jerk[i]);
+    }
+    pieces.append(body, stretch->s);
+    info = {};
+    info.type = ProfileType::TimeFixed;
+    info.direction = stretch->s;
+    info.cruise_velocity = stretch->s * v;
+    info.recovery_s = recovery;
+  } else {
+    pieces = plan.optimal;  // (its description kept: the profile is the optimum's)
+    info = plan.info;
+  }
+  info.stage_scaling = false;
+  info.hold_s = std::max(duration - pieces.total_time(), 0.0);
+  pieces.add(info.hold_s, 0.0);
+}
+
 // Pieces and description of a planned axis that lasts exactly `duration` seconds: the optimum
-// itself, the thesis' stage scaling, or the fallback that lowers vr.
+// itself, the thesis' stage scaling, the fallback that lowers vr, or (where none of them fits)
+// the arrival before the end and a hold.
 Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double duration,
                     Pieces& pieces, ProfileInfo& info) noexcept {
   const double tol = 1e-12 * std::max(1.0, plan.t_optimal);
@@ -1005,7 +1038,10 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
     info.type = ProfileType::AtRest;
   } else {
     TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
-    if (!stretch) return {Result::InvalidDuration, "duration", duration};
+    if (!stretch) {
+      arrive_and_hold(plan, target, limits, duration, pieces, info);
+      return {};
+    }
     double v = 0.0;
     info.stage_scaling = thesis_time_scaling(*stretch, duration - recovery, pieces, v);
     if (!info.stage_scaling) {
@@ -1018,7 +1054,8 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
            !solve_stretch(*stretch, duration - recovery, v))) {
         // (no lowered vr fits: the target is just beyond the full-stop position)
         if (!stop_hold_move(stretch->frame, duration - recovery, room_for_body, body)) {
-          return {Result::InvalidDuration, "duration", duration};
+          arrive_and_hold(plan, target, limits, duration, pieces, info);
+          return {};
         }
         v = -1.0;
       }
@@ -1037,7 +1074,8 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
       // 1e-10 of the duration, the full stop, a hold and the short move from rest instead.
       if (std::fabs(body.total_time() - (duration - recovery)) > 1e-10 * std::max(1.0, duration)) {
         if (!stop_hold_move(stretch->frame, duration - recovery, room_for_body, body)) {
-          return {Result::InvalidDuration, "duration", duration};
+          arrive_and_hold(plan, target, limits, duration, pieces, info);
+          return {};
         }
         v = 0.0;
       }
@@ -1051,33 +1089,14 @@ Status stretch_axis(AxisPlan& plan, double target, const Limits& limits, double 
   return {};
 }
 
-// Earliest duration >= at_least at which stretch_axis succeeds: at_least itself when it does,
-// else the earliest one of the fallback's regions (where the fallback is known to succeed).
-double earliest(AxisPlan& plan, double target, const Limits& limits, double at_least) noexcept {
-  if (at_least <= plan.t_optimal) return plan.t_optimal;
-  Pieces pieces;
-  ProfileInfo info;
-  if (stretch_axis(plan, target, limits, at_least, pieces, info).ok()) return at_least;
-  TimeFixedPlan* stretch = stretch_plan(plan, target, limits);
-  if (!stretch) return plan.t_optimal;
-  const double recovery = plan.info.recovery_s;
-  double t = recovery + earliest_stretch(*stretch, at_least - recovery);
-  if (!(t > at_least)) {  // the stretch fails where it should not: the stop, hold and move
-    t = recovery + stop_hold_move_earliest(
-                       stretch->frame,
-                       static_cast<int>(Trajectory::kMaxSegments) - plan.details.recovery_count);
-    if (!(t > at_least)) t = kInf;
-  }
-  return t;
-}
-
 }  // namespace
 
 double earliest_feasible_duration(const State& start, double target, const Limits& limits,
                                   double at_least) noexcept {
   AxisPlan plan;
   if (!plan_axis(start, target, limits, plan).ok() || !std::isfinite(at_least)) return -1.0;
-  return earliest(plan, target, limits, at_least);
+  // Every duration from the optimum on is feasible (arrive_and_hold).
+  return std::max(at_least, plan.t_optimal);
 }
 
 Status generate_time_fixed(const State& start, double target, const Limits& limits,
@@ -1092,56 +1111,354 @@ Status generate_time_fixed(const State& start, double target, const Limits& limi
   return {};
 }
 
+const char* to_string(SyncMode mode) noexcept {
+  switch (mode) {
+    case SyncMode::Time: return "time";
+    case SyncMode::Phase: return "phase";
+    case SyncMode::TimeFallback: return "time-fallback";
+  }
+  return "?";
+}
+
+namespace {
+
+Status validate_time_step(double time_step) noexcept {
+  if (!std::isfinite(time_step)) return {Result::NotFinite, "time_step", time_step};
+  if (time_step != 0.0 && !(time_step >= kMinLimit && time_step <= kMaxDuration)) {
+    return {Result::OutOfRange, "time_step", time_step};
+  }
+  return {};
+}
+
+// The smallest multiple k * time_step [s] not shorter than `duration` (a multiple within the
+// generators' tolerance, 1e-12 relative, below it counts: it is met by the optimum itself).
+double discrete_duration(double duration, double time_step) noexcept {
+  if (!(time_step > 0.0)) return duration;
+  double k = std::ceil(duration / time_step);
+  const double tol = 1e-12 * std::max(1.0, duration);
+  if (k >= 1.0 && (k - 1.0) * time_step >= duration - tol) k -= 1.0;
+  if (k * time_step < duration - tol) k += 1.0;
+  return std::max(k, 1.0) * time_step;
+}
+
+// Where a trajectory leaves a position range: "" when it stays inside (to 1e-12 of the range's
+// magnitude), else the limit's name ("q_min" / "q_max") and in `reached` the extreme position.
+const char* range_exceeded(const Trajectory& t, const PositionRange& range,
+                           double& reached) noexcept {
+  double lowest = 0.0, highest = 0.0;
+  t.position_extremes(lowest, highest);
+  const double tol = 1e-12 * std::max({1.0, std::fabs(range.q_min), std::fabs(range.q_max)});
+  if (lowest < range.q_min - tol) {
+    reached = lowest;
+    return "q_min";
+  }
+  if (highest > range.q_max + tol) {
+    reached = highest;
+    return "q_max";
+  }
+  return "";
+}
+
+// The full stop from `start` braking at most at `limit` (an |a| above it first ramped back).
+void stop_pieces(const State& start, const Limits& l, double limit, Pieces& out) noexcept {
+  out.count = 0;
+  out.overflowed = false;
+  const double J = l.j_max;
+  if (std::fabs(start.a) > limit) out.add((std::fabs(start.a) - limit) / J, start.a > 0.0 ? -J : J);
+  const Motion m = run(out, {start.p, start.v, start.a});
+  first_stage(m.v, m.a, 0.0, J, limit, out);
+}
+
+// An axis that must stop before it moves (its profile would leave its range): the stop, and
+// the plan of the move from rest where it ends.
+struct StopFirst {
+  Pieces stop;
+  double stop_s = 0.0;
+  State rest{};
+};
+
+// The stop of a StopFirst: braking at min(a_max, d_max) (within both bounds of the contract of
+// types.hpp), or at d_max when that one stays inside the range and the other does not.
+// False when no stop stays inside: `full_stop` then holds the stop that goes least far.
+bool plan_stop_first(const State& start, const Limits& l, const PositionRange& range,
+                     StopFirst& plan, Trajectory& full_stop, const char*& field,
+                     double& reached) noexcept {
+  const double limits_to_try[2] = {std::min(l.a_max, l.d_max), l.d_max};
+  for (int k = 0; k < (l.d_max > l.a_max ? 2 : 1); ++k) {
+    stop_pieces(start, l, limits_to_try[k], plan.stop);
+    const Motion end = run(plan.stop, {start.p, start.v, start.a});
+    emit(start, end.p, plan.stop, ProfileInfo{.type = ProfileType::FullStop}, full_stop);
+    field = range_exceeded(full_stop, range, reached);
+    if (*field == '\0') {
+      plan.stop_s = plan.stop.total_time();
+      plan.rest = {end.p, 0.0, 0.0};
+      return true;
+    }
+  }
+  return false;
+}
+
+// The stop, then the move from rest (time-optimal when duration <= 0, else stretched so that
+// the whole lasts `duration`).
+Status stop_then_move(const StopFirst& plan, double target, const Limits& l, double duration,
+                      Pieces& pieces, ProfileInfo& info) noexcept {
+  AxisPlan move;
+  if (Status s = plan_axis(plan.rest, target, l, move); !s.ok()) return s;
+  Pieces body;
+  if (duration > 0.0) {
+    if (Status s = stretch_axis(move, target, l, duration - plan.stop_s, body, info); !s.ok()) {
+      return s;
+    }
+  } else {
+    body = move.optimal;
+    info = move.info;
+  }
+  pieces = plan.stop;
+  pieces.append(body);
+  info.recovery_s = 0.0;
+  return {};
+}
+
+// Phase synchronization (SyncOptions::phase): true when it applies, with every axis' trajectory
+// written; false (nothing written) when the states are not collinear with the move or the
+// reference problem cannot be posed (limits out of the accepted range once brought onto it).
+bool phase_synchronize(std::span<const State> starts, std::span<const double> targets,
+                       std::span<const Limits> limits, double time_step,
+                       std::span<Trajectory> out, double& duration) noexcept {
+  const std::size_t n = starts.size();
+  std::size_t ref = 0;
+  double v_scale = 0.0, a_scale = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::fabs(targets[i] - starts[i].p) > std::fabs(targets[ref] - starts[ref].p)) ref = i;
+    v_scale = std::max(v_scale, std::fabs(starts[i].v));
+    a_scale = std::max(a_scale, std::fabs(starts[i].a));
+  }
+  const double d_ref = targets[ref] - starts[ref].p;
+  if (!(d_ref != 0.0)) return false;
+  const double lambda = starts[ref].v / d_ref, mu = starts[ref].a / d_ref;
+  Limits l = limits[ref];
+  std::array<double, kMaxAxes> ratio{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = targets[i] - starts[i].p;
+    if (std::fabs(starts[i].v - lambda * d) > 1e-12 * v_scale ||
+        std::fabs(starts[i].a - mu * d) > 1e-12 * a_scale) {
+      return false;
+    }
+    ratio[i] = d / d_ref;  // |ratio| <= 1
+    if (ratio[i] == 0.0) continue;
+    const double c = std::fabs(ratio[i]);
+    l.v_max = std::min(l.v_max, limits[i].v_max / c);
+    l.a_max = std::min(l.a_max, limits[i].a_max / c);
+    l.d_max = std::min(l.d_max, limits[i].d_max / c);
+    l.j_max = std::min(l.j_max, limits[i].j_max / c);
+  }
+  Trajectory path;
+  const Status s = generate_time_optimal(starts[ref], targets[ref], l, time_step, path);
+  if (!s.ok()) return false;
+  std::array<double, Trajectory::kMaxSegments> durations{}, jerks{};
+  const std::size_t count = path.segment_count();
+  for (std::size_t k = 0; k < count; ++k) durations[k] = path.segment(k).duration;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < count; ++k) jerks[k] = ratio[i] * path.segment(k).j;
+    ProfileInfo info = path.info();
+    const double c = ratio[i];
+    info.direction = c > 0.0 ? info.direction : c < 0.0 ? -info.direction : 0;
+    info.peak_acceleration *= c;
+    info.cruise_velocity *= c;
+    info.peak_deceleration *= c;
+    if (c == 0.0) info.type = ProfileType::AtRest;
+    (void)out[i].assign(starts[i], std::span(durations).first(count),
+                        std::span(jerks).first(count), targets[i], info);
+  }
+  duration = path.duration();
+  return true;
+}
+
+}  // namespace
+
+Status generate_time_optimal(const State& start, double target, const Limits& limits,
+                             double time_step, Trajectory& out) noexcept {
+  if (Status s = validate_time_step(time_step); !s.ok()) return s;
+  if (!(time_step > 0.0)) return generate_time_optimal(start, target, limits, out);
+  AxisPlan plan;
+  if (Status s = plan_axis(start, target, limits, plan); !s.ok()) return s;
+  const double duration = discrete_duration(plan.t_optimal, time_step);
+  if (Status s = duration_status(duration); !s.ok()) return s;
+  Pieces pieces;
+  ProfileInfo info;
+  if (Status s = stretch_axis(plan, target, limits, duration, pieces, info); !s.ok()) return s;
+  if (Status s = capacity_status(pieces); !s.ok()) return s;
+  emit(start, target, pieces, info, out);
+  return {};
+}
+
+Status generate_time_optimal(const State& start, double target, const Limits& limits,
+                             const PositionRange& range, Trajectory& out) noexcept {
+  const std::span<const PositionRange> ranges(&range, 1);
+  SyncResult result;
+  Status s = generate_synchronized(std::span(&start, 1), std::span(&target, 1),
+                                   std::span(&limits, 1), SyncOptions{.ranges = ranges},
+                                   std::span(&out, 1), result);
+  s.axis = -1;  // a single-axis problem
+  return s;
+}
+
 Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,
                              std::span<const Limits> limits, std::span<Trajectory> out,
                              double& duration) noexcept {
+  SyncResult result;
+  const Status s = generate_synchronized(starts, targets, limits, SyncOptions{}, out, result);
+  if (s.ok()) duration = result.duration;
+  return s;
+}
+
+namespace {
+
+// generate_synchronized with phase synchronization or position ranges, after every axis is
+// planned (`common`: the slowest optimum). Its scratch storage (16 trajectories and stop plans)
+// is kept out of the plain case's stack frame.
+[[gnu::noinline]] Status synchronize_extended(std::span<const State> starts,
+                                              std::span<const double> targets,
+                                              std::span<const Limits> limits,
+                                              const SyncOptions& options,
+                                              std::array<AxisPlan, kMaxAxes>& plans, double common,
+                                              std::span<Trajectory> out,
+                                              SyncResult& result) noexcept {
+  const std::size_t n = starts.size();
+  const bool ranged = !options.ranges.empty();
+  // Scratch trajectories (the output is written only on success, or with the full stops).
+  struct Scratch {
+    std::array<Trajectory, kMaxAxes> trajectories;
+    std::array<StopFirst, kMaxAxes> stop_first;
+  } scratch;
+  Scratch* extra = &scratch;
+
+  const auto leaves_range = [&](std::size_t i, const Trajectory& t) {
+    double reached = 0.0;
+    return ranged && *range_exceeded(t, options.ranges[i], reached) != '\0';
+  };
+  if (options.phase) {
+    double phase_duration = 0.0;
+    bool inside = phase_synchronize(starts, targets, limits, options.time_step,
+                                    std::span(extra->trajectories).first(n), phase_duration);
+    for (std::size_t i = 0; inside && i < n; ++i) inside = !leaves_range(i, extra->trajectories[i]);
+    if (inside) {
+      for (std::size_t i = 0; i < n; ++i) out[i] = extra->trajectories[i];
+      result = {phase_duration, SyncMode::Phase};
+      return {};
+    }
+  }
+  // The slowest axis sets the duration (eq. 4.23), rounded up to the time step; every axis can
+  // meet it (stretch_axis). With position ranges, an axis whose profile leaves its range stops
+  // first, then moves from rest (StopFirst); when that takes longer, the duration grows and the
+  // axes are solved again (at most once more per axis).
+  std::array<Pieces, kMaxAxes> pieces;
+  std::array<ProfileInfo, kMaxAxes> infos;
+  std::array<bool, kMaxAxes> stops{};
+  common = discrete_duration(common, options.time_step);
+  for (std::size_t pass = 0;; ++pass) {
+    if (Status s = duration_status(common); !s.ok()) return s;
+    bool grown = false;
+    for (std::size_t i = 0; i < n;) {
+      Status s = stops[i]
+                     ? stop_then_move(extra->stop_first[i], targets[i], limits[i], common,
+                                      pieces[i], infos[i])
+                     : stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
+      if (s.ok()) s = capacity_status(pieces[i]);
+      if (!s.ok()) {
+        s.axis = static_cast<int>(i);
+        return s;
+      }
+      if (ranged) emit(starts[i], targets[i], pieces[i], infos[i], extra->trajectories[i]);
+      if (!ranged || !leaves_range(i, extra->trajectories[i])) {
+        ++i;
+        continue;
+      }
+      const char* field = "";
+      double reached = 0.0;
+      if (stops[i] || pass > n ||
+          !plan_stop_first(starts[i], limits[i], options.ranges[i], extra->stop_first[i],
+                           extra->trajectories[i], field, reached)) {
+        if (stops[i] || pass > n)
+          return {Result::NoSolution, "q_max", reached, static_cast<int>(i)};
+        // No stop stays inside: every axis stops (the full stop, the one that goes least far).
+        result = {0.0, SyncMode::Time};
+        for (std::size_t k = 0; k < n; ++k) {
+          if (Status stop = generate_full_stop(starts[k], limits[k], out[k]); !stop.ok()) {
+            stop.axis = static_cast<int>(k);  // (validated above: not expected)
+            return stop;
+          }
+          result.duration = std::max(result.duration, out[k].duration());
+        }
+        return {Result::PositionLimit, field, reached, static_cast<int>(i)};
+      }
+      stops[i] = true;
+      Pieces fastest;
+      ProfileInfo info;
+      if (Status m =
+              stop_then_move(extra->stop_first[i], targets[i], limits[i], 0.0, fastest, info);
+          !m.ok()) {
+        m.axis = static_cast<int>(i);
+        return m;
+      }
+      const double needed = discrete_duration(fastest.total_time(), options.time_step);
+      if (needed > common) {
+        common = needed;
+        grown = true;
+      }
+      // (the same axis is solved again, now stopping first)
+    }
+    if (!grown) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) emit(starts[i], targets[i], pieces[i], infos[i], out[i]);
+  result = {common, options.phase ? SyncMode::TimeFallback : SyncMode::Time};
+  return {};
+}
+
+}  // namespace
+
+Status generate_synchronized(std::span<const State> starts, std::span<const double> targets,
+                             std::span<const Limits> limits, const SyncOptions& options,
+                             std::span<Trajectory> out, SyncResult& result) noexcept {
   const std::size_t n = starts.size();
   if (n > kMaxAxes) return {Result::CapacityExceeded, "axes", static_cast<double>(n)};
-  if (targets.size() != n || limits.size() != n || out.size() != n) {
+  if (targets.size() != n || limits.size() != n || out.size() != n ||
+      (!options.ranges.empty() && options.ranges.size() != n)) {
     return {Result::CapacityExceeded, "axes (span sizes differ)", static_cast<double>(n)};
   }
+  if (Status s = validate_time_step(options.time_step); !s.ok()) return s;
+  const bool ranged = !options.ranges.empty();
   std::array<AxisPlan, kMaxAxes> plans;
   double common = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     Status s = plan_axis(starts[i], targets[i], limits[i], plans[i]);
+    if (s.ok() && ranged) s = validate(options.ranges[i], targets[i]);
     if (!s.ok()) {
       s.axis = static_cast<int>(i);
       return s;
     }
     common = std::max(common, plans[i].t_optimal);
   }
-  // The slowest axis sets the duration (eq. 4.23). Every axis is solved at it; when one cannot
-  // be stretched to it (a moving start whose target is too close), the duration moves on to that
-  // axis' earliest feasible one and the axes are solved again (each pass moves it forward).
+  if (ranged || options.phase) {
+    return synchronize_extended(starts, targets, limits, options, plans, common, out, result);
+  }
+  // The slowest axis sets the duration (eq. 4.23), rounded up to the time step; every axis can
+  // meet it (stretch_axis).
+  common = discrete_duration(common, options.time_step);
+  if (Status s = duration_status(common); !s.ok()) return s;
   std::array<Pieces, kMaxAxes> pieces;
   std::array<ProfileInfo, kMaxAxes> infos;
-  for (std::size_t pass = 0;; ++pass) {
-    std::size_t i = 0;
-    double next = common;
-    for (; i < n; ++i) {
-      Status s = stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
-      if (s.ok()) continue;
-      if (s.result == Result::InvalidDuration && pass < n) {
-        next = earliest(plans[i], targets[i], limits[i], common);
-      }
-      if (!(next > common)) {
-        s.axis = static_cast<int>(i);
-        return s;
-      }
-      break;
-    }
-    if (i == n) break;
-    common = next;
-  }
-  // Every axis solved: only now is the output written (it is left untouched on error).
   for (std::size_t i = 0; i < n; ++i) {
-    if (Status s = capacity_status(pieces[i]); !s.ok()) {
+    Status s = stretch_axis(plans[i], targets[i], limits[i], common, pieces[i], infos[i]);
+    if (s.ok()) s = capacity_status(pieces[i]);
+    if (!s.ok()) {
       s.axis = static_cast<int>(i);
       return s;
     }
   }
+  // Every axis solved: only now is the output written (it is left untouched on error).
   for (std::size_t i = 0; i < n; ++i) emit(starts[i], targets[i], pieces[i], infos[i], out[i]);
-  duration = common;
+  result = {common, SyncMode::Time};
   return {};
 }
 

@@ -52,6 +52,30 @@ foreach(module IN LISTS MLA_MODULES)
   endif()
 endforeach()
 
+# The Python package openmla (python/, docs/python.md): on by default when pybind11 is found for
+# the system interpreter (Debian's /usr/bin/python3, which has numpy, scipy, pytest and Dask).
+set(MLA_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of openmla")
+set(Python_EXECUTABLE ${MLA_PYTHON_EXECUTABLE})
+set(Python3_EXECUTABLE ${MLA_PYTHON_EXECUTABLE})
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+# Not in an instrumented build: the interpreter does not load the sanitizers' runtimes.
+set(mla_python_default ${pybind11_FOUND})
+if(MLA_SANITIZE OR MLA_FUZZ)
+  set(mla_python_default OFF)
+endif()
+option(MLA_BUILD_PYTHON "Build the Python package openmla (needs pybind11)" ${mla_python_default})
+set(MLA_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+    "Where cmake --install puts the openmla package (relative to the prefix)")
+if(MLA_BUILD_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "MLA_BUILD_PYTHON: pybind11 not found (scripts/install-deps installs it)")
+endif()
+# The package binds the simulations and its tests compare with the command-line tool.
+set(MLA_WITH_PYTHON OFF)
+if(MLA_BUILD_PYTHON AND MLA_BUILD_APPS AND "sim" IN_LIST MLA_MODULES)
+  set(MLA_WITH_PYTHON ON)
+endif()
+
 if(MLA_BUILD_APPS)
   add_subdirectory(apps/mla)
 endif()
@@ -69,6 +93,10 @@ endif()
 
 if(MLA_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+if(MLA_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(MlaPackage)

@@ -8,11 +8,20 @@ foreach(module IN LISTS MLA_MODULES)
        ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${module}_*.cpp)
   list(APPEND MLA_COMMAND_SOURCES ${sources})
 endforeach()
+# `mla campaign` runs the Python driver of the openmla package (python/, docs/campaign.md).
+if(MLA_WITH_PYTHON)
+  list(APPEND MLA_COMMAND_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_campaign.cpp)
+endif()
 add_executable(mla main.cpp command_registry.cpp cli_flags.cpp stop_signals.cpp ${MLA_COMMAND_SOURCES})
 target_compile_options(mla PRIVATE ${MLA_WARNINGS})
 target_include_directories(mla PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mla PRIVATE MLA_DEFAULT_DATA_DIR="${MLA_DEFAULT_DATA_DIR}"
   MLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(MLA_WITH_PYTHON)
+  target_compile_definitions(mla PRIVATE MLA_PYTHON_EXECUTABLE="${MLA_PYTHON_EXECUTABLE}"
+    MLA_PYTHON_BUILD_DIR="${PROJECT_BINARY_DIR}/python"
+    MLA_PYTHON_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${MLA_PYTHON_INSTALL_DIR}")
+endif()
 target_link_libraries(mla PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json mla::core)
 foreach(module IN LISTS MLA_MODULES)
   if(TARGET mla::${module})

@@ -26,7 +26,8 @@ install(TARGETS _openmla LIBRARY DESTINATION ${MLA_PYTHON_INSTALL_DIR}/openmla)
 
 if(MLA_BUILD_TESTS)
   # pytest through the pinned interpreter; the tests compare with the `mla` tool's outputs.
-  set(pytest ${MLA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider)
+  set(pytest ${MLA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      -W ignore::DeprecationWarning:tornado.ioloop)
   set(env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "MLA_CLI=$<TARGET_FILE:mla>"
       "MLA_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "OMP_NUM_THREADS=1")
   add_test(NAME python_bindings

@@ -39,6 +39,11 @@ declare -A flags=(
   ["calib select-poses"]="--count --tool-point"
   ["calib simulate"]="--poses --validation-poses --seed --deviation-scale"
 )
+# `mla campaign` exists when the Python package is built (MLA_BUILD_PYTHON).
+if "$mla" --help 2>&1 | grep -q '^  campaign'; then
+  flags["campaign run"]="--workers"
+  flags["campaign operability"]="--success-threshold"
+fi
 checked=0
 for sub in "${!flags[@]}"; do
   for flag in ${flags[$sub]}; do

@@ -22,7 +22,7 @@ arms:
   olaf:
     base: olaf-sine
     scale: 4
-    overrides: {duration_s: 40, procedure: {clearance_stops: true}}
+    overrides: {duration_s: 40, procedure: {clearance_stops: true}, planning: {horizon: 8}}
 sea: {period_kind: t1, vessels: parametric}
 axes:
   hs_m: [0.15, 1.0]
@@ -48,9 +48,9 @@ def comparable(rows):
 
 @pytest.mark.parametrize("edit, message", [
     (("  seeds: [1, 2]\n", "  seeds: [1, 2]\n  colour: [red]\n"), r"m\.yaml:\d+: axes\.colour: unknown key"),
-    (("  period_s: [9]\n", "  period_s: []\n"), r"m\.yaml:11: axes\.period_s: empty axis"),
-    (("  hs_m: [0.15, 1.0]\n", "  hs_m: [0.15, -1]\n"), r"m\.yaml:10: axes\.hs_m\[1\]: = -1 is out of range"),
-    (("  planner: [predictive]\n", "  planner: [fast]\n"), r"m\.yaml:14: axes\.planner\[0\]: expected one of"),
+    (("  period_s: [9]\n", "  period_s: []\n"), r"m\.yaml:10: axes\.period_s: empty axis"),
+    (("  hs_m: [0.15, 1.0]\n", "  hs_m: [0.15, -1]\n"), r"m\.yaml:9: axes\.hs_m\[1\]: = -1 is out of range"),
+    (("  planner: [predictive]\n", "  planner: [fast]\n"), r"m\.yaml:13: axes\.planner\[0\]: expected one of"),
     (("  seeds: [1, 2]\n", "  seeds: [1, 0x10]\n"), r"axes\.seeds\[1\]: expected a non-negative integer, got '0x10'"),
     (("  arm: [olaf]\n", "  arm: [dcma]\n"), r"axes\.arm\[0\]: expected one of olaf, got 'dcma'"),
     (("    base: olaf-sine\n", "    bas: olaf-sine\n"), r"arms\.olaf\.bas: unknown key"),
@@ -77,7 +77,8 @@ def test_cases_and_their_scenarios():
     text = m.scenario_text(cases[2])
     assert "base: olaf-sine\n" in text
     assert "motion: {type: sea, hs_m: 1.0, period_s: 9.0, period_kind: t1, direction_deg: 90.0, scale: 4.0, vessels: parametric}" in text
-    assert "planning: {planner: predictive, reference: oracle}" in text
+    assert "planning: {horizon: 8, planner: predictive, reference: oracle}" in text
+    assert "procedure: {clearance_stops: true}" in text
 
 
 def test_two_workers_give_the_serial_rows_and_resume_skips_finished(tmp_path):
@@ -178,6 +179,8 @@ def test_smoke_campaign_through_the_cli(mla, source_dir, tmp_path):
     assert all(r["status"] == "ok" for r in rows.values())
     followable = [r for r in rows.values() if r["params"]["hs_m"] == 0.15]
     assert followable and all(r["metrics"]["connected"] for r in followable)
+    rough = [r for r in rows.values() if r["params"]["hs_m"] == 1.0]
+    assert rough and not any(r["metrics"]["connected"] for r in rough)
     again = mla("campaign", "run", "--matrix", matrix, "--out", out, "--serial")
     assert f"{len(rows)} already in" in again.stdout and "0 to run" in again.stdout
     op = mla("campaign", "operability", out)

@@ -9,6 +9,7 @@ import dataclasses
 import itertools
 import json
 import math
+import re
 
 import yaml
 
@@ -118,7 +119,11 @@ def _yaml_value(v):
         return "true" if v else "false"
     if isinstance(v, float):
         return repr(v)
-    return json.dumps(v) if isinstance(v, str) else str(v)
+    if isinstance(v, str):
+        plain = re.fullmatch(r"[A-Za-z_][A-Za-z0-9_.\-]*", v) and v.lower() not in (
+            "true", "false", "yes", "no", "on", "off", "null")
+        return v if plain else json.dumps(v)
+    return str(v)
 
 
 def _fail(source, node, key, message):

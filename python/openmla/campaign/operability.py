@@ -33,10 +33,14 @@ def _cell(rows, threshold):
     within = [r["metrics"]["target_within_limits_fraction"] for r in ok
               if r["metrics"]["target_within_limits_fraction"] is not None]
     rate = len(connected) / len(ok) if ok else None
+    # Runs where the arm touched what it must not (clearance below zero), connected or not.
+    contacts = sum(1 for r in ok if (r["metrics"].get("clearance_min_m") is not None
+                                     and r["metrics"]["clearance_min_m"] < 0.0))
     return {
         "seeds": len(rows),
         "failed_runs": len(rows) - len(ok),
         "connected": len(connected),
+        "contacts": contacts,
         "success_rate": rate,
         "operable": rate is not None and rate >= threshold,
         "time_to_connect_median_s": statistics.median(times) if times else None,

@@ -36,7 +36,8 @@ def case_metrics(run, limits, period_s):
     window = np.flatnonzero((phase == pursuit) | (phase == approach))
     out = {k: m.get(k) for k in ("connected", "coupler_error_at_clamp_m", "pursuit_error_max_m",
                                  "final_phase", "stops", "limit_violations", "generator_failures",
-                                 "ik_failures", "fallbacks", "simulated_s", "tolerance_m")}
+                                 "ik_failures", "fallbacks", "simulated_s", "tolerance_m",
+                                 "clearance_min_m")}
     clamp = np.flatnonzero(phase == clamped)
     out["time_to_connect_s"] = float(s["t"][clamp[0]]) if clamp.size else None
     if window.size:

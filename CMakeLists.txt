@@ -65,7 +65,7 @@ if(MLA_SANITIZE OR MLA_FUZZ)
   set(mla_python_default OFF)
 endif()
 option(MLA_BUILD_PYTHON "Build the Python package openmla (needs pybind11)" ${mla_python_default})
-set(MLA_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+set(MLA_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where cmake --install puts the openmla package (relative to the prefix)")
 if(MLA_BUILD_PYTHON AND NOT pybind11_FOUND)
   message(FATAL_ERROR "MLA_BUILD_PYTHON: pybind11 not found (scripts/install-deps installs it)")

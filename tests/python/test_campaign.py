@@ -92,17 +92,40 @@ def test_two_workers_give_the_serial_rows_and_resume_skips_finished(tmp_path):
     assert len({r["worker"] for r in b.values()}) == 2
     for r in a.values():
         assert r["status"] == "ok" and r["metrics"]["limit_violations"] == 0
-    # Resume: two rows kept, the third cut short by an interruption.
+    # Resume: two rows kept, the third cut short by an interruption
     resumed = tmp_path / "resumed"
     resumed.mkdir()
     lines = (serial / "results.jsonl").read_text().splitlines(keepends=True)
-    (resumed / "results.jsonl").write_text(lines[0] + lines[1] + lines[2][:40])
+    # (the third a whole row but for its newline: a write cut short all the same)
+    (resumed / "results.jsonl").write_text(lines[0] + lines[1] + lines[2].rstrip("\n"))
     counts = run_campaign(path, str(resumed), serial=True)
     assert counts == {"total": 4, "skipped": 2, "done": 2, "failed": 0}
     rows = (resumed / "results.jsonl").read_text().splitlines()
     assert len(rows) == 4 and all(json.loads(r) for r in rows)
     assert comparable(read_results(resumed / "results.jsonl")) == comparable(a)
     assert run_campaign(path, str(resumed), serial=True)["done"] == 0
+    # A damaged file is named, not overwritten.
+    damaged = tmp_path / "damaged"
+    damaged.mkdir()
+    (damaged / "results.jsonl").write_text(lines[0] + "garbage\n" + lines[1])
+    with pytest.raises(ValueError, match=r"results\.jsonl:2: not a result row: 'garbage'"):
+        run_campaign(path, str(damaged), serial=True)
+    assert (damaged / "results.jsonl").read_text() == lines[0] + "garbage\n" + lines[1]
+
+
+def test_a_running_cluster_by_its_address(tmp_path):
+    from distributed import LocalCluster
+
+    path = write(tmp_path, SMALL.replace("hs_m: [0.15, 1.0]", "hs_m: [0.15]"))
+    serial = tmp_path / "serial"
+    run_campaign(path, str(serial), serial=True)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as cluster:
+        out = tmp_path / "remote"
+        counts = run_campaign(path, str(out), scheduler=cluster.scheduler_address)
+    assert counts["done"] == 2 and counts["failed"] == 0
+    assert comparable(read_results(out / "results.jsonl")) == comparable(
+        read_results(serial / "results.jsonl"))
 
 
 def test_a_worker_killed_mid_case_loses_nothing(tmp_path, monkeypatch):

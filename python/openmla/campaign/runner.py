@@ -82,33 +82,30 @@ def run_case(params, scenario_text, trace_dir=None):
 
 
 def read_results(path):
-    """The rows of a results file, by case id. A last line cut short (an interrupted write) is
-    dropped; any other bad line is an error naming it."""
+    """The rows of a results file, by case id. A last line without its newline is a write that
+    was interrupted (each row is written with its newline at once): it is not a row, and its
+    case runs again. Any other line that is not a row is an error naming it."""
     rows = {}
     if not os.path.exists(path):
         return rows
     with open(path, encoding="utf-8") as f:
         lines = f.read().split("\n")
-    complete = lines[:-1] if lines and lines[-1] == "" else lines
-    for i, line in enumerate(complete):
+    for i, line in enumerate(lines[:-1]):  # lines[-1]: "" or the interrupted write
         try:
             row = json.loads(line)
             rows[row["case"]] = row
         except (ValueError, KeyError, TypeError):
-            if i == len(complete) - 1 and not (lines and lines[-1] == ""):
-                break  # the interrupted last write: the case runs again
             raise ValueError(f"{path}:{i + 1}: not a result row: {line[:80]!r}") from None
     return rows
 
 
-def _rewrite_without_tail(path, rows):
-    # Drops an interrupted last line, so that the next row starts on a line of its own.
+def _drop_interrupted_write(path):
+    # So that the next row starts on a line of its own.
     with open(path, "rb") as f:
         data = f.read()
     if data and not data.endswith(b"\n"):
-        cut = data.rfind(b"\n") + 1
         with open(path, "r+b") as f:
-            f.truncate(cut)
+            f.truncate(data.rfind(b"\n") + 1)
 
 
 def _format_s(s):
@@ -157,7 +154,7 @@ def run_campaign(matrix_path, out_dir, workers=2, scheduler=None, serial=False,
     results = os.path.join(out_dir, RESULTS)
     rows = read_results(results)
     if os.path.exists(results):
-        _rewrite_without_tail(results, rows)
+        _drop_interrupted_write(results)
     with open(matrix_path, encoding="utf-8") as f:
         matrix_text = f.read()
     with open(os.path.join(out_dir, "matrix.yaml"), "w", encoding="utf-8") as f:

@@ -1,9 +1,9 @@
 # A first look at the operability envelopes of both arms (docs/campaign.md): a coarse grid of
 # the study matrices (olaf-operability.yaml, dcma-operability.yaml), beam and head seas, the
-# oracle reference, the hydraulic joints, 3 seeds per cell. 2 x 2 x 5 x 5 x 3 = 300 connections
-# (about 5 minutes on two workers).
+# oracle and the predicted reference, the hydraulic joints, 3 seeds per cell.
+# 2 x 2 x 5 x 5 x 2 x 3 = 600 connections (about half an hour on two busy cores).
 name: envelopes-quick
-description: OLAF and DCMA, beam and head seas, oracle reference, hydraulic joints, coarse grid
+description: OLAF and DCMA, beam and head seas, oracle and predicted reference, hydraulic joints, coarse grid
 arms:
   olaf: {base: olaf-sine, scale: 4}
   dcma: {base: dcma-sine, scale: 1}
@@ -14,6 +14,6 @@ axes:
   heading_deg: [0, 90]
   arm: [olaf, dcma]
   planner: [predictive]
-  reference: [oracle]
+  reference: [oracle, predicted]
   joints: [hydraulic]
   seeds: [1, 2, 3]

@@ -27,8 +27,10 @@ py::array_t<double> map(const DoubleArray& x, F&& f) {
   const double* in = x.data();
   double* o = out.mutable_data();
   const auto n = static_cast<std::size_t>(x.size());
-  py::gil_scoped_release release;
-  for (std::size_t i = 0; i < n; ++i) o[i] = f(in[i]);
+  {
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < n; ++i) o[i] = f(in[i]);
+  }
   return out;
 }
 

@@ -1,8 +1,16 @@
 """Type stubs of openmla.sea (see sea.py and docs/python.md)."""
-from typing import Dict, Optional
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
+
+HS_RANGE_M: Tuple[float, float]
+PERIOD_RANGE_S: Tuple[float, float]
+GAMMA_RANGE: Tuple[float, float]
+DIRECTION_RANGE_DEG: Tuple[float, float]
+FROUDE_SCALE_RANGE: Tuple[float, float]
+SPREADING_S_RANGE: Tuple[float, float]
+DIRECTIONS_RANGE: Tuple[int, int]
 
 class SeaState:
     def __init__(self, hs_m: float = 2.0, period_s: float = 9.0, period_kind: str = "t1",

@@ -79,6 +79,15 @@ py::dict record_dict(const MotionRecord& r) {
 }  // namespace
 
 void bind_sea(py::module_& m) {
+  // The full-scale ranges of the scenario files' sea keys and of the flags (spectrum.hpp).
+  const auto range = [](const ValueRange& r) { return py::make_tuple(r.lo, r.hi); };
+  m.attr("HS_RANGE_M") = range(kHsRangeM);
+  m.attr("PERIOD_RANGE_S") = range(kPeriodRangeS);
+  m.attr("GAMMA_RANGE") = range(kGammaRange);
+  m.attr("DIRECTION_RANGE_DEG") = range(kDirectionRangeDeg);
+  m.attr("FROUDE_SCALE_RANGE") = range(kFroudeScaleRange);
+  m.attr("SPREADING_S_RANGE") = range(kSpreadingSRange);
+  m.attr("DIRECTIONS_RANGE") = py::make_tuple(kDirectionsMin, kDirectionsMax);
   py::class_<SeaState>(m, "SeaState",
                        "A sea state: Hs [m], one characteristic period [s] (period_kind 'tp', "
                        "'tz' or 't1'), JONSWAP gamma (None: the DNV rule) and the direction the "

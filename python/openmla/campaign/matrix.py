@@ -13,11 +13,13 @@ import re
 
 import yaml
 
-# The full-scale sea states of the scenario files (mla/sea/spectrum.hpp: kHsRangeM,
-# kPeriodRangeS, kDirectionRangeDeg), checked here so that the matrix names the axis.
-HS_RANGE_M = (0.1, 15.0)
-PERIOD_RANGE_S = (2.0, 30.0)
-HEADING_RANGE_DEG = (-360.0, 360.0)
+from .. import sea
+
+# The full-scale sea states the scenario files accept (mla/sea/spectrum.hpp), checked here too
+# so that the error names the matrix's axis.
+HS_RANGE_M = sea.HS_RANGE_M
+PERIOD_RANGE_S = sea.PERIOD_RANGE_S
+HEADING_RANGE_DEG = sea.DIRECTION_RANGE_DEG
 SEED_MAX = 2**64 - 1
 PLANNERS = ("reactive", "feedforward", "predictive")
 REFERENCES = ("oracle", "persistence", "predicted")
@@ -232,7 +234,7 @@ def parse_matrix(text, source="<matrix>"):
         base = _scalar(source, entries["base"][1], f"arms.{arm}.base")
         scale = 1.0
         if "scale" in entries:
-            scale = _number(source, entries["scale"][1], f"arms.{arm}.scale", 1.0, 100.0)
+            scale = _number(source, entries["scale"][1], f"arms.{arm}.scale", *sea.FROUDE_SCALE_RANGE)
         overrides = {}
         if "overrides" in entries:
             onode = entries["overrides"][1]
@@ -252,19 +254,21 @@ def parse_matrix(text, source="<matrix>"):
                               "an axis of the matrix (axes.planner, axes.reference); not an override")
                 overrides["planning"] = {k: Raw(_emit(v)) for k, (_, v) in planning.items()}
         arms[arm] = ArmBase(base, scale, overrides)
-    sea = {}
+    sea_keys = {}
     if "sea" in top:
         s = _mapping(source, top["sea"][1], "sea", SEA_KEYS)
         if "period_kind" in s:
-            sea["period_kind"] = _name(source, s["period_kind"][1], "sea.period_kind", PERIOD_KINDS)
+            sea_keys["period_kind"] = _name(source, s["period_kind"][1], "sea.period_kind", PERIOD_KINDS)
         if "vessels" in s:
-            sea["vessels"] = _name(source, s["vessels"][1], "sea.vessels", ("parametric", "wamit"))
+            sea_keys["vessels"] = _name(source, s["vessels"][1], "sea.vessels", ("parametric", "wamit"))
         if "gamma" in s:
-            sea["gamma"] = _number(source, s["gamma"][1], "sea.gamma", 1.0, 7.0)
+            sea_keys["gamma"] = _number(source, s["gamma"][1], "sea.gamma", *sea.GAMMA_RANGE)
         if "spreading_s" in s:
-            sea["spreading_s"] = _number(source, s["spreading_s"][1], "sea.spreading_s", 1.0, 100.0)
+            sea_keys["spreading_s"] = _number(source, s["spreading_s"][1], "sea.spreading_s",
+                                              *sea.SPREADING_S_RANGE)
         if "directions" in s:
-            sea["directions"] = _integer(source, s["directions"][1], "sea.directions", 2, 360)
+            sea_keys["directions"] = _integer(source, s["directions"][1], "sea.directions",
+                                              *sea.DIRECTIONS_RANGE)
     ax = _mapping(source, top["axes"][1], "axes", AXES)
     for axis in AXES:
         if axis not in ax:
@@ -290,7 +294,7 @@ def parse_matrix(text, source="<matrix>"):
     }
     name_ = _scalar(source, top["name"][1], "name") if "name" in top else source
     description = _scalar(source, top["description"][1], "description") if "description" in top else ""
-    return Matrix(source, name_, description, arms, sea, axes)
+    return Matrix(source, name_, description, arms, sea_keys, axes)
 
 
 def load_matrix(path):

@@ -4,6 +4,8 @@ from typing import Any, Dict, List, NamedTuple, Optional, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
+from .kin import ArmModel
+
 PHASES: List[str]
 ALARM_CAUSES: List[str]
 ACTUATED_JOINTS: Tuple[str, str, str, str]
@@ -18,6 +20,7 @@ class _Scenario:
     joint_limits: List[Tuple[float, float, float, float]]
     horizon: int
     planning_period_s: float
+    def arm_model(self) -> ArmModel: ...
 
 class ConnectionScenario(_Scenario):
     planner: str

@@ -13,6 +13,7 @@
 
 #include "common.hpp"
 #include "mla/connect/procedure.hpp"
+#include "mla/kin/loading_arm.hpp"
 #include "mla/sim/connection.hpp"
 #include "mla/sim/connection_report.hpp"
 #include "mla/sim/pose_prediction.hpp"
@@ -116,6 +117,7 @@ void bind_common(py::class_<Scenario>& c) {
           },
           "The actuated joints' limits (v_max, a_max, d_max, j_max) [rad/s, rad/s^2, rad/s^3], "
           "phi, alpha, beta, gamma, as the joint drive uses them (Table 5.5).")
+      .def("arm_model", &Scenario::arm_model, "The arm the scenario runs (an openmla.kin.ArmModel).")
       .def_property_readonly("horizon", [](const Scenario& s) { return s.planner.horizon; })
       .def_property_readonly("planning_period_s", [](const Scenario& s) { return s.planner.planning_period_s; })
       .def(

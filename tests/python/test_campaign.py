@@ -81,6 +81,34 @@ def test_cases_and_their_scenarios():
     assert "procedure: {clearance_stops: true}" in text
 
 
+def test_case_metrics_against_the_run():
+    import numpy as np
+    from openmla import sim
+    from openmla.campaign.runner import run_case, true_targets
+
+    m = parse_matrix(SMALL.replace("duration_s: 40", "duration_s: 150").replace(
+        "clearance_stops: true", "clearance_stops: false"), "small.yaml")
+    case = next(m.cases())  # Hs 0.15: the sea the OLAF can follow
+    row = run_case(case.params(), m.scenario_text(case))
+    scenario = sim.parse_connection_scenario(m.scenario_text(case), "x", case.seed)
+    run = sim.run_connection(scenario)
+    metrics = row["metrics"]
+    assert metrics["connected"] and metrics["pursuit_error_max_m"] == run.metrics["pursuit_error_max_m"]
+    s = run.series
+    window = np.flatnonzero(np.isin(s["phase"], [sim.PHASES.index("pursuit"), sim.PHASES.index("approach")]))
+    err = s["coupler_error_m"][window]
+    assert metrics["pursuit_error_p95_m"] == np.percentile(err, 95) <= err.max()
+    clamp = np.flatnonzero(s["phase"] == sim.PHASES.index("clamped"))[0]
+    assert metrics["time_to_connect_s"] == s["t"][clamp]
+    assert any(abs(t - s["t"][clamp] + scenario.controller_period_s) < 1e-9 or abs(t - s["t"][clamp]) < 0.031
+               for t, what in run.events if "-> clamped" in what)
+    # The true targets: the controller's (measured poses) within their noise and latency, and
+    # within every joint limit on this sea (scenarios/olaf-followable-sea.yaml).
+    q = true_targets(scenario.arm_model(), s, window[0], window[-1])
+    assert np.max(np.abs(q - s["q_target"][:, window[0]:window[-1] + 1])) < 0.01
+    assert metrics["target_within_limits_fraction"] == 1.0
+
+
 def test_two_workers_give_the_serial_rows_and_resume_skips_finished(tmp_path):
     path = write(tmp_path, SMALL)
     serial, parallel = tmp_path / "serial", tmp_path / "parallel"

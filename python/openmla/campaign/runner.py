@@ -23,10 +23,40 @@ RESULTS = "results.jsonl"
 MACHINE_FIELDS = ("wall_s", "worker")
 
 
-def case_metrics(run, limits, period_s):
+def _rotation(rpy):
+    # R = Rz(yaw) Ry(pitch) Rx(roll), the series' convention (kin::rpy_from_rotation).
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def true_targets(arm, series, first, last):
+    """The joint targets of the true manifold poses (phi, alpha, beta, gamma; (4, N) [rad]) over
+    the cycles first..last: the IK of X_t = X_m + d_p y_0 (eq. 1.1) at the FLNG's attitude. The
+    controller's own targets come from the measured poses, whose noise dominates their third
+    derivative. None when a target has no IK solution."""
+    from .. import kin
+
+    q = np.empty((4, last - first + 1))
+    for k, i in enumerate(range(first, last + 1)):
+        X_0m = np.eye(4)
+        X_0m[:3, :3] = _rotation(series["manifold_rpy"][i])
+        X_0m[:3, 3] = series["manifold_p0"][i]
+        X_t = kin.target_in_front_of_manifold(X_0m, float(series["target_distance_m"][i]))
+        try:
+            r = kin.ik(arm, X_t, tuple(series["flng_rpy"][i]))
+        except kin.IkError:
+            return None
+        q[:, k] = r["joints_rad"][[0, 1, 2, 4]]
+    return q
+
+
+def case_metrics(run, limits, period_s, arm):
     """The campaign's metrics of one connection run: those of metrics.json the operability
     tables need, the time to connect, the p95 of the pursuit error and the share of the pursuit
-    during which every joint target is within its limits."""
+    during which every joint target (of the true manifold poses) is within its limits."""
     from .. import sim
 
     m = run.metrics
@@ -44,8 +74,9 @@ def case_metrics(run, limits, period_s):
         err = s["coupler_error_m"][window]
         out["pursuit_error_p95_m"] = float(np.percentile(err, 95))
         first, last = int(window[0]), int(window[-1])
-        if last - first >= 4:  # central differences up to the jerk need five samples
-            demand = sim.target_demand(s["q_target"][:, first:last + 1], period_s, limits)
+        q = true_targets(arm, s, first, last) if last - first >= 4 else None
+        if q is not None:  # central differences up to the jerk need five samples
+            demand = sim.target_demand(q, period_s, limits)
             out["target_within_limits_fraction"] = demand["within_limits_fraction"]
         else:
             out["target_within_limits_fraction"] = None
@@ -71,7 +102,8 @@ def run_case(params, scenario_text, trace_dir=None):
     try:
         scenario = sim.parse_connection_scenario(scenario_text, f"case {case.id}", case.seed)
         run = sim.run_connection(scenario)
-        row["metrics"] = case_metrics(run, scenario.joint_limits, scenario.controller_period_s)
+        row["metrics"] = case_metrics(run, scenario.joint_limits, scenario.controller_period_s,
+                                      scenario.arm_model())
     except Exception as e:  # recorded, not lost: the row says what went wrong
         row["status"] = "failed"
         row["error"] = f"{type(e).__name__}: {e}"

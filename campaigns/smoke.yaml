@@ -2,7 +2,7 @@
 # (under 2 minutes on two workers). Hs 0.15 m (full scale, Froude-scaled to the 1/4-scale arm)
 # is the sea the OLAF's joints can follow (scenarios/olaf-followable-sea.yaml): it connects; at
 # Hs 1 m the joint targets leave Table 5.5's limits and it does not. The procedure is olaf-sine's
-# (clearance alarms, no clearance stops), as in olaf-followable-sea.
+# (the clearance monitor's defaults), as in olaf-followable-sea.
 name: smoke
 description: OLAF, beam sea, two sea states, two seeds, ideal joints
 arms:

@@ -10,3 +10,4 @@ name: dcma-reference-sea
 description: reference sea state (Hs 2 m, T1 9 s, beam seas), both vessels, full-scale DCMA
 base: dcma-sine
 motion: {type: sea, hs_m: 2.0, period_s: 9.0, period_kind: t1, direction_deg: 90, vessels: parametric}
+procedure: {clearance_monitor: conservative}   # a sea faster than the joints: act early (docs/sim.md)

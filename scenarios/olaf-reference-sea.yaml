@@ -9,3 +9,4 @@ name: olaf-reference-sea
 description: reference sea state (Hs 2 m, T1 9 s, beam seas) Froude-scaled to 1/4, OLAF
 base: olaf-sine
 motion: {type: sea, hs_m: 2.0, period_s: 9.0, period_kind: t1, direction_deg: 90, scale: 4, vessels: parametric}
+procedure: {clearance_stops: true, clearance_monitor: conservative}   # a sea faster than the joints: act early (docs/sim.md)

@@ -37,6 +37,9 @@ procedure:
   speed_stop_m_s: 0.5
   clearance_warning_m: 0.075
   clearance_stop_m: 0.025
+  # In the reference installation at 1/4 scale the OLAF's arm passes about 0.025 m over the
+  # LNGC's rail at its target, within this stop level: the monitor warns only (docs/sim.md).
+  clearance_stops: false
   joint_margin_warning_deg: 2.864788975654116  # 0.05 rad
   joint_margin_stop_deg: 1.1459155902616465  # 0.02 rad
   joint_margin_release_deg: 0.5729577951308232  # 0.01 rad

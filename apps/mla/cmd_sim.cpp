@@ -114,7 +114,7 @@ mla::cli::CommandRegistration reg{
         if (reference == mla::sim::ReferenceKind::Predicted) {
           prediction = std::make_unique<mla::sim::PosePrediction>(mla::sim::simulation_predictor(
               a->model, a->predictor, scenario.arm_model().scale, scenario.scene.get(),
-              *scenario.motion, scenario.seed));
+              *scenario.motion, scenario.seed, 0.0));  // the pursuit feeds it the true poses
         }
         const mla::sim::PursuitResult result =
             mla::sim::run_pursuit(scenario, planner, reference, prediction.get());

@@ -42,8 +42,9 @@ def run_connection(scenario, seed=None, *, joints=None, data_dir=""):
     """Runs the closed-loop connection of `scenario` (name, file or ConnectionScenario) with
     `seed` (None: the scenario's); `joints` ('hydraulic' or 'ideal') as `mla run --joints`.
     Returns Run(metrics, series, events): metrics as in metrics.json; series t [s], phase and
-    alarm codes (PHASES), target_distance_m, coupler_error_m, manifold_distance_m, clearance_m,
-    q_target, q_ref, q [rad] (4, N), coupler_p0, manifold_p0 [m] and manifold_rpy, flng_rpy
+    alarm codes (PHASES), target_distance_m, coupler_error_m, manifold_distance_m, clearance_m
+    (true), the controller's clearance_estimate_m, clearance_stop_distance_m and
+    clearance_closing_m [m], q_target, q_ref, q [rad] (4, N), coupler_p0, manifold_p0 [m] and manifold_rpy, flng_rpy
     [rad] (N, 3); events [(t_s, text)]."""
     s = _scenario("connection", scenario, seed, data_dir)
     if joints is not None:

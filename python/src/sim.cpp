@@ -63,6 +63,9 @@ py::dict connection_series(const sim::ConnectionSeries& s) {
   d["coupler_error_m"] = array_of(s.coupler_error_m);
   d["manifold_distance_m"] = array_of(s.manifold_distance_m);
   d["clearance_m"] = array_of(s.clearance_m);
+  d["clearance_estimate_m"] = array_of(s.clearance_estimate_m);
+  d["clearance_stop_distance_m"] = array_of(s.clearance_stop_distance_m);
+  d["clearance_closing_m"] = array_of(s.clearance_closing_m);
   d["q_target"] = joints_of(s.q_target);
   d["q_ref"] = joints_of(s.q_ref);
   d["q"] = joints_of(s.q);
@@ -223,7 +226,7 @@ void bind_sim(py::module_& m) {
           if (reference_kind == sim::ReferenceKind::Predicted) {
             prediction = std::make_unique<sim::PosePrediction>(sim::simulation_predictor(
                 model, predictor, scenario.arm_model().scale, scenario.scene.get(), *scenario.motion,
-                scenario.seed));
+                scenario.seed, 0.0));  // the pursuit feeds it the true poses
           }
           r = sim::run_pursuit(scenario, planner_kind, reference_kind, prediction.get());
           metrics = sim::pursuit_metrics_json(r, scenario.seed);

@@ -18,3 +18,4 @@ motion:
     fender_gap_m: 5.0
     lngc_heading_deg: 0
     lngc_x_offset_m: 0.0
+procedure: {clearance_monitor: conservative}   # a sea faster than the joints: act early (docs/sim.md)

@@ -382,12 +382,15 @@ CycleOutput Procedure::update(const CycleInput& in) noexcept {
     const double m = in.joint_margin_rad;
     stage(AlarmCause::JointMargin, m <= o.joint_margin_stop_rad, m <= o.joint_margin_warning_rad,
           m, o.joint_margin_stop_rad, o.joint_margin_warning_rad);
-    const double c = in.clearance_m, closing = in.clearance_closing_m;
+    const double c = in.clearance_m;
+    const double closing = o.clearance_conservative
+                               ? std::max(in.clearance_closing_m, in.clearance_stop_distance_m)
+                               : in.clearance_closing_m;
     const bool act = c <= closing + o.clearance_stop_m;
     if (act && o.clearance_stops) {
       raise(out, AlarmCause::Clearance, Alarm::Stop, c, closing + o.clearance_stop_m);
       const bool stop_ends_clear = c - in.clearance_stop_distance_m > o.clearance_stop_m;
-      if (!stop_ends_clear && may_retreat(in)) {
+      if (!stop_ends_clear && !o.clearance_conservative && may_retreat(in)) {
         retreat = true;
       } else {
         stop = true;

@@ -18,8 +18,13 @@ namespace mla::sim {
 
 std::unique_ptr<PosePrediction> make_scenario_prediction(const ConnectionScenario& sc) {
   const kin::ArmModel arm = sc.arm_model();
+  // The total station's noise at the manifold's range, on the positions and the angles alike
+  // (SensorSimulator).
+  const double noise = sc.total_station.noise_m +
+                       1e-6 * sc.total_station.noise_ppm * arm.flanging_area.center_m().norm();
   std::unique_ptr<predict::Predictor> predictor = simulation_predictor(
-      sc.predictor_model, sc.predictor_kind, arm.scale, sc.scene.get(), *sc.motion, sc.seed);
+      sc.predictor_model, sc.predictor_kind, arm.scale, sc.scene.get(), *sc.motion, sc.seed,
+      noise);
   if (!sc.predictor_model.empty()) check_model_for_arm(*predictor, arm, sc.predictor_model);
   return std::make_unique<PosePrediction>(std::move(predictor));
 }

@@ -124,6 +124,7 @@ class ConnectionController::Impl {
   const char* command_source_ = nullptr;  // this cycle's (ControllerInput::command_source)
   bool deployed_ = false, drive_fault_ = false;
   bool planning_ = false;  // the predictive planner drives the joints (near the target)
+  bool plan_now_ = false;  // plan in this cycle (the drive has just taken over)
   // The safe deployment path: its stage (0 down to the way point in front of and above the
   // target, 1 onto the target, 2 on it) and its sizes in units of d_p (chosen).
   static constexpr int kDeployStages = 2;
@@ -192,14 +193,14 @@ ConnectionController::Impl::Impl(const ConnectionScenario& sc, const ManifoldMot
 }
 
 // The cycle's measurements: the encoders (with the speeds the joint controllers measured, or,
-// when the arm followed the manifold passively, their differences), the following-error
+// when the arm followed the manifold passively with the valves centred, their differences), the following-error
 // monitor, the sensors through their watchdogs (the good samples to the prediction), and the
 // coupler from the encoders and the estimated attitude.
 void ConnectionController::Impl::measure(const ControllerInput& input) {
   const std::array<double, 4> v = commander_->measured_velocity_rad_s();
   for (int j = 0; j < 4; ++j) {
     const double q = input.encoders_rad[j];
-    if (freewheel_) {
+    if (freewheel_ && !servo_on_clamp_) {  // no controller: the encoders' differences
       q_[j] = {q, freewheel_cycles_ > 0 ? (q - q_[j].p) / te_ : 0.0, 0.0, 0.0};
     } else {
       q_[j] = {q, v[j], 0.0, 0.0};
@@ -392,6 +393,8 @@ JointCommand ConnectionController::Impl::drive(long k, double t, const connect::
     if (out.freewheel) {
       c.reference = own;
     } else {
+      // From centred valves, the controllers restart at the encoders (their speed fit too).
+      if (freewheel_ && !servo_on_clamp_) commander_->reset(encoders);
       c = commander_->command(own, encoders);
     }
     last_reference_ = own;
@@ -406,6 +409,7 @@ JointCommand ConnectionController::Impl::drive(long k, double t, const connect::
     if (!servo_on_clamp_) commander_->reset(encoders);
     freewheel_ = false;
     servo_on_clamp_ = false;
+    plan_now_ = true;  // not at the next planning instant: the reset drive would brake till then
   }
   if (out.stop) {
     drive_.stop();
@@ -574,9 +578,13 @@ void ConnectionController::Impl::watch_clearance(double t, connect::CycleInput& 
                         (phase_ == connect::Phase::Stopped ? kRetreatStartS : stop.time_s);
     span_s_ = span;
     stop_distance_m_ = std::max(0.0, c - stop_clearance(t, span, stop, q, X_m_est, att_est));
+    // A following arm closes as the followed point takes it (the conservative monitor, for a
+    // sea faster than the joints, and a stopped or returning arm: at its present closing speed).
+    const bool judged_on_following =
+        following() && !procedure_.options().clearance_conservative;
     closing_distance_m_ =
-        std::max(0.0, following() ? c - track_clearance(t, span, q, X_m_est, att_est)
-                                  : closing_m_s_ * span);
+        std::max(0.0, judged_on_following ? c - track_clearance(t, span, q, X_m_est, att_est)
+                                          : closing_m_s_ * span);
   }
   in.clearance_stop_distance_m = stop_distance_m_;
   in.clearance_closing_m = closing_distance_m_;
@@ -629,7 +637,8 @@ void ConnectionController::Impl::follow_target(long k, double t, const Eigen::Is
     drive_.set_setpoints(q_target_);
     return;
   }
-  if (k % steps_ != 0) return;
+  if (k % steps_ != 0 && !plan_now_) return;
+  plan_now_ = false;
   fill_horizon_reference(t, att_est);
   drive_.plan();
 }

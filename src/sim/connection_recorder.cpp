@@ -27,7 +27,9 @@ void ConnectionRecorder::record(double t, const ControllerCycle& c, const Eigen:
   phase_ = out.phase;
   leaving_no_go_ = c.status.leaving_no_go;
   angles_ = angles_rad;
-  if (!out.freewheel) {
+  // Clamped (freewheel, or the drive following the clamped arm), the clamp sets the angles.
+  const bool clamped = out.freewheel || out.clamp_closed;
+  if (!clamped) {
     ConnectionMetrics& m = result_.metrics;
     for (int j = 0; j < 4; ++j) {
       m.joint_tracking_err_max_rad[j] = std::max(m.joint_tracking_err_max_rad[j],
@@ -85,8 +87,9 @@ void ConnectionRecorder::record_errors(double t, const ControllerCycle& c, const
                                                                  : static_cast<int>(out.alarm_cause));
   for (int j = 0; j < 4; ++j) {
     series.q_target[j].push_back(c.status.q_target_rad[j]);
-    // In freewheel the arm has no reference: the passive angle stands for it.
-    series.q_ref[j].push_back(out.freewheel ? angles_[j] : c.joints.reference[j].p);
+    // Clamped the arm has no reference of its own: the angle the clamp gives stands for it.
+    series.q_ref[j].push_back(out.freewheel || out.clamp_closed ? angles_[j]
+                                                                : c.joints.reference[j].p);
     series.q[j].push_back(angles_[j]);
   }
   series.clearance_estimate_m.push_back(c.status.clearance_estimate_m);

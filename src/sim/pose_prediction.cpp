@@ -84,12 +84,20 @@ std::unique_ptr<predict::Predictor> train_on(const predict::MotionSeries& series
   }
 }
 
+// The training series as the predictor will see its inputs: with the measurement noise.
+predict::MotionSeries with_noise(const predict::MotionSeries& series, double sigma,
+                                 std::uint64_t seed) {
+  if (!(sigma > 0.0)) return series;
+  return predict::add_noise(series, predict::Vector6::Constant(sigma), seed ^ 0x7ea1ULL);
+}
+
 }  // namespace
 
 std::unique_ptr<predict::Predictor> train_scene_predictor(const sea::Scene& scene,
                                                           predict::PredictorKind kind,
                                                           const predict::PredictorShape& shape,
-                                                          double duration_s, std::uint64_t seed) {
+                                                          double duration_s, std::uint64_t seed,
+                                                          double noise_sigma) {
   shape.validate();
   if (kind == predict::PredictorKind::Persistence) {
     return std::make_unique<predict::PersistencePredictor>(shape);
@@ -100,14 +108,15 @@ std::unique_ptr<predict::Predictor> train_scene_predictor(const sea::Scene& scen
   options.reference_poses = false;
   const sea::MotionRecord record = sea::synthesize_record(scene, options, seed);
   const predict::MotionSeries series = predict::from_record(record, shape.tn_s);
-  return train_on(series, kind, shape);
+  return train_on(with_noise(series, noise_sigma, seed), kind, shape);
 }
 
 
 std::unique_ptr<predict::Predictor> train_motion_predictor(const ManifoldMotion& motion,
                                                            predict::PredictorKind kind,
                                                            const predict::PredictorShape& shape,
-                                                           double duration_s) {
+                                                           double duration_s,
+                                                           double noise_sigma) {
   shape.validate();
   const Eigen::Index n = static_cast<Eigen::Index>(duration_s / shape.tn_s);
   predict::MotionSeries series;
@@ -122,7 +131,7 @@ std::unique_ptr<predict::Predictor> train_motion_predictor(const ManifoldMotion&
     const Eigen::Vector3d p = m.X_0m.translation();
     series.values.col(i) << p.x(), p.y(), p.z(), roll, pitch, yaw;
   }
-  return train_on(series, kind, shape);
+  return train_on(with_noise(series, noise_sigma, 1), kind, shape);
 }
 
 std::unique_ptr<predict::Predictor> simulation_predictor(const std::string& model_file,
@@ -130,7 +139,8 @@ std::unique_ptr<predict::Predictor> simulation_predictor(const std::string& mode
                                                          double length_scale,
                                                          const sea::Scene* scene,
                                                          const ManifoldMotion& motion,
-                                                         std::uint64_t seed) {
+                                                         std::uint64_t seed,
+                                                         double noise_sigma) {
   if (!model_file.empty()) return predict::load_model(model_file);
   predict::PredictorShape shape;
   shape.tn_s = 0.8 * std::sqrt(length_scale);
@@ -139,8 +149,8 @@ std::unique_ptr<predict::Predictor> simulation_predictor(const std::string& mode
   if (kind == predict::PredictorKind::Persistence) {
     return std::make_unique<predict::PersistencePredictor>(shape);
   }
-  if (scene) return train_scene_predictor(*scene, kind, shape, training_s, seed + 1000);
-  return train_motion_predictor(motion, kind, shape, training_s);
+  if (scene) return train_scene_predictor(*scene, kind, shape, training_s, seed + 1000, noise_sigma);
+  return train_motion_predictor(motion, kind, shape, training_s, noise_sigma);
 }
 
 }  // namespace mla::sim

@@ -550,7 +550,7 @@ ConnectionDraft connection_draft(std::string_view text, const std::string& sourc
                         "reached_hold_s", "clamp_tolerance_m", "unclamp_time_s",
                         "error_warning_m", "error_stop_m", "speed_warning_m_s", "speed_stop_m_s",
                         "clearance_warning_m", "clearance_stop_m", "clearance_stops",
-                        "clearance_retreats",
+                        "clearance_retreats", "clearance_monitor",
                         "joint_margin_warning_deg", "joint_margin_stop_deg",
                         "joint_margin_release_deg", "timeout_deploying_s", "timeout_approach_s",
                         "timeout_flanging_s", "timeout_disconnecting_s", "timeout_returning_s",
@@ -575,6 +575,10 @@ ConnectionDraft connection_draft(std::string_view text, const std::string& sourc
     p->read("clearance_stop_m", o.clearance_stop_m, 1e-6, 100.0);
     p->read("clearance_stops", o.clearance_stops);
     p->read("clearance_retreats", o.clearance_retreats);
+    if (p->has("clearance_monitor")) {
+      o.clearance_conservative =
+          p->choice("clearance_monitor", {"followed", "conservative"}) == "conservative";
+    }
     if (p->read("joint_margin_warning_deg", o.joint_margin_warning_rad, 0.0, 90.0)) {
       o.joint_margin_warning_rad *= kDeg;
     }

@@ -93,6 +93,29 @@ TEST(Connection, ConnectsWithThePredictedReference) {
   }
 }
 
+// In a sea scene the predictor trains on a synthesized record of the scene, with the total
+// station's noise (trained on exact poses, its weights turned the 1 mm noise of the samples
+// into 0.45 m of error 3.2 s ahead, and the predicted reference never connected). The OLAF in
+// a head sea it can follow: with the prediction its pursuit is closer than with the measured
+// pose held (persistence), and it connects.
+TEST(Connection, ThePredictedReferenceOfASeaSceneBeatsPersistence) {
+  const auto run = [](const char* reference) {
+    const std::string yaml = std::string(
+        "name: predicted-sea\nbase: olaf-sine\nduration_s: 200\n"
+        "motion: {type: sea, hs_m: 0.25, period_s: 8, period_kind: tp, direction_deg: 0, "
+        "scale: 4, vessels: parametric}\nplanning: {reference: ") + reference + "}\n";
+    return run_connection(parse_connection_scenario(yaml, "predicted-sea.yaml"));
+  };
+  const ConnectionResult predicted = run("predicted"), held = run("persistence");
+  const double e_predicted = predicted.metrics.pursuit_error_max_m.value_or(1.0);
+  const double e_held = held.metrics.pursuit_error_max_m.value_or(1.0);
+  std::printf("sea scene, pursuit error max: predicted %.1f mm, persistence %.1f mm\n",
+              1e3 * e_predicted, 1e3 * e_held);
+  EXPECT_TRUE(predicted.metrics.connected);
+  EXPECT_LT(e_predicted, 0.75 * e_held);
+  EXPECT_GT(predicted.metrics.clearance.minimum_m, 0.0);
+}
+
 // How far the coupler went beyond the plane at d_p in front of the manifold (y_0, the target's
 // plane) while lower than `height_m` above the manifold, in the deployment, the pursuit and the
 // return [m] (<= 0: never).
@@ -122,6 +145,7 @@ TEST(Connection, TheDeploymentComesDownInFrontOfTheManifold) {
     const double d_p = s.procedure.pursuit_distance_m, height = 3.0 * d_p;
     const ConnectionResult safe = run_connection(s);
     s.deployment = ConnectionScenario::Deployment::Direct;
+    s.procedure.clearance_stops = false;  // (with them, the monitor catches the direct swing)
     const ConnectionResult direct = run_connection(s);
     const double beyond_safe = deepest_beyond_the_plane(safe, height);
     const double beyond_direct = deepest_beyond_the_plane(direct, height);
@@ -434,16 +458,16 @@ TEST(Connection, TheClearanceMonitorStopsAndRetreats) {
 
 // A stop during the approach leaves the coupler a few centimetres from the flange, inside the
 // no-go volume it entered to connect. The retreat backs it straight out to the pursuit distance
-// before rising (rising at once sweeps it up the flange's face: 6 cm into the flange on this
-// seed), and the no-go volume is not counted while it backs out.
+// before rising (rising at once swept it up the flange's face: 6 cm into the flange on a seed
+// that stopped there), and the no-go volume is not counted while it backs out.
 TEST(Connection, AStopDuringTheApproachBacksOutBeforeRising) {
-  const ConnectionResult r = run_connection(builtin_connection_scenario("olaf-followable-sea", 1026));
+  const ConnectionResult r = run_connection(builtin_connection_scenario("olaf-followable-sea", 1002));
   bool stopped_in_approach = false, retreat = false;
   for (const ConnectionEvent& e : r.events) {
     stopped_in_approach = stopped_in_approach || e.what.rfind("phase approach -> stopping", 0) == 0;
     retreat = retreat || e.what.find("retreat: the manifold approaches the stopped arm") != std::string::npos;
   }
-  ASSERT_TRUE(stopped_in_approach) << "seed 1026 no longer stops in the approach: choose another";
+  ASSERT_TRUE(stopped_in_approach) << "seed 1002 no longer stops in the approach: choose another";
   EXPECT_TRUE(retreat);
   EXPECT_GT(r.metrics.clearance.minimum_m, 0.0);
   EXPECT_EQ(r.metrics.clearance.coupler_no_go_depth_max_m, 0.0);

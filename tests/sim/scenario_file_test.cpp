@@ -328,7 +328,15 @@ TEST(ScenarioFile, TheClearanceMonitorsSwitchesAreRead) {
   EXPECT_FALSE(s.procedure.clearance_stops);
   EXPECT_FALSE(s.procedure.clearance_retreats);
   EXPECT_TRUE(parse_connection_scenario("base: olaf-reference-sea\n", "o.yaml").procedure.clearance_stops);
-  EXPECT_TRUE(parse_connection_scenario("base: olaf-followable-sea\n", "f.yaml").procedure.clearance_stops);
+  // The OLAF's files warn only (its target passes within the stop level over the LNGC's rail).
+  EXPECT_FALSE(parse_connection_scenario("base: olaf-followable-sea\n", "f.yaml").procedure.clearance_stops);
+  // The conservative monitor: the files of seas faster than the joints, by name.
+  EXPECT_FALSE(d.procedure.clearance_conservative);
+  EXPECT_TRUE(parse_connection_scenario("base: olaf-reference-sea\n", "o.yaml").procedure.clearance_conservative);
+  EXPECT_TRUE(parse_connection_scenario("base: dcma-short-crested\n", "c.yaml").procedure.clearance_conservative);
+  EXPECT_FALSE(parse_connection_scenario(
+                   "base: dcma-reference-sea\nprocedure: {clearance_monitor: followed}\n", "r.yaml")
+                   .procedure.clearance_conservative);
 }
 
 TEST(ScenarioFile, BadConnectionFilesAreRefusedAtTheirLine) {
@@ -406,6 +414,8 @@ TEST(ScenarioFile, BadConnectionFilesAreRefusedAtTheirLine) {
   expect_connection_error("base: dcma-sine\nprocedure: 3\n", "procedure: expected a mapping, got '3'");
   expect_connection_error("base: dcma-sine\nprocedure: {clearance_stops: maybe}\n",
                           "procedure.clearance_stops: expected true or false, got 'maybe'");
+  expect_connection_error("base: dcma-sine\nprocedure: {clearance_monitor: cautious}\n",
+                          "procedure.clearance_monitor: expected one of followed, conservative, got 'cautious'");
   expect_connection_error("base: dcma-sine\nprocedure: {clearance_retreats: 1}\n",
                           "procedure.clearance_retreats: expected true or false, got '1'");
   expect_connection_error("base: dcma-sine\nprocedure:\n  clearance_retreats: false\n  clearance_retreats: true\n",

@@ -132,6 +132,11 @@ struct ProcedureOptions {
   double clearance_warning_m = 0.3, clearance_stop_m = 0.1;
   bool clearance_stops = true;
   bool clearance_retreats = true;
+  // For a sea faster than the joints: the stop level is the larger of the closing and the stop
+  // distance, and it stops the arm (a stopped arm still retreats when the manifold comes at it):
+  // it acts earlier, far from the manifold, rather than let an arm that cannot follow come
+  // near it (scenario key procedure.clearance_monitor: conservative).
+  bool clearance_conservative = false;
   // Longest time in each phase that ends by itself [s] (+inf: none). Beyond it the procedure
   // raises a stop alarm (AlarmCause::PhaseTimeout) and stops the arm: a deployment that never
   // reaches its target, an approach that never gets ready, a return that never arrives.

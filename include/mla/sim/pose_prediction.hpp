@@ -51,22 +51,27 @@ class PosePrediction {
 // the prediction module's default trainer (slow for ann6: minutes).
 [[nodiscard]] std::unique_ptr<predict::Predictor> train_scene_predictor(
     const sea::Scene& scene, predict::PredictorKind kind, const predict::PredictorShape& shape,
-    double duration_s, std::uint64_t seed);
+    double duration_s, std::uint64_t seed, double noise_sigma = 0.0);
 
+// `noise_sigma` (1 sigma, m and rad per DoF) is added to the training record, seeded.
 // The same for any motion source (the sine experiments): the pose sampled every T_n over
 // `duration_s`, starting 10^5 s later than any simulation (another stretch of the motion).
 class ManifoldMotion;
 [[nodiscard]] std::unique_ptr<predict::Predictor> train_motion_predictor(
     const ManifoldMotion& motion, predict::PredictorKind kind, const predict::PredictorShape& shape,
-    double duration_s);
+    double duration_s, double noise_sigma = 0.0);
 
 // The predictor of a simulation: `model_file` loaded when given; else a predictor of `kind`
 // (persistence, linear, linear-dof, ann1, ann6) trained on the scene (an independent record,
 // seed + 1000) or, without a scene, on the motion source (train_motion_predictor), over the
 // thesis' 126 min; T_n = 0.8 s and the training length Froude-scaled by `length_scale`
-// (0.25 for the OLAF).
+// (0.25 for the OLAF). `noise_sigma`: the measurement noise of the poses the predictor will be
+// fed, per DoF (1 sigma, m and rad; 0: exact poses): the training record carries it too, so that
+// the regression does not learn weights that amplify it (trained on exact poses, the linear
+// predictor of a sea scene turned the total station's 1 mm into 0.45 m of error 3.2 s ahead).
 [[nodiscard]] std::unique_ptr<predict::Predictor> simulation_predictor(
     const std::string& model_file, const std::string& kind, double length_scale,
-    const sea::Scene* scene, const ManifoldMotion& motion, std::uint64_t seed);
+    const sea::Scene* scene, const ManifoldMotion& motion, std::uint64_t seed,
+    double noise_sigma);
 
 }  // namespace mla::sim

@@ -11,7 +11,8 @@ import {
   EventStream, openBrowser, badMessages, waitReady, sleep,
 } from './lib.mjs';
 
-const SCENARIO = 'dcma-sine-predicted';
+// dcma-sine-predicted, the clearance monitor warning only (the file says why).
+const SCENARIO = new URL('./dcma-sine-predicted-warned.yaml', import.meta.url).pathname;
 const TOKEN = 'openmla-hmi-test';
 
 function parseArgs(argv) {

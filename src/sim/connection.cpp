@@ -18,10 +18,8 @@ namespace mla::sim {
 
 std::unique_ptr<PosePrediction> make_scenario_prediction(const ConnectionScenario& sc) {
   const kin::ArmModel arm = sc.arm_model();
-  // The total station's noise at the manifold's range, on the positions and the angles alike
-  // (SensorSimulator).
-  const double noise = sc.total_station.noise_m +
-                       1e-6 * sc.total_station.noise_ppm * arm.flanging_area.center_m().norm();
+  // The total station's noise at the manifold's range (the centre of the flanging area).
+  const double noise = total_station_sigma(sc.total_station, arm.flanging_area.center_m().norm());
   std::unique_ptr<predict::Predictor> predictor = simulation_predictor(
       sc.predictor_model, sc.predictor_kind, arm.scale, sc.scene.get(), *sc.motion, sc.seed,
       noise);

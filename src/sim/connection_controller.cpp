@@ -64,6 +64,8 @@ class ConnectionController::Impl {
   // The arm follows the target or, on the deployment's path, the carrot (not a stop or the
   // return).
   [[nodiscard]] bool following() const noexcept;
+  // Deploying on the safe path's legs (before the last stage, which tracks the target).
+  [[nodiscard]] bool on_deployment_path() const noexcept;
   void watch_clearance(double t, connect::CycleInput& in, const Eigen::Isometry3d& X_m_est,
                        const kin::FlngAttitude& att_est);
   // The coupler within the plane at (1 - kDeployReach) d_p in front of the manifold X_0m [R_0].
@@ -439,6 +441,11 @@ JointCommand ConnectionController::Impl::drive(long k, double t, const connect::
   last_reference_ = cycle.reference;
   return commander_->command(cycle.reference, encoders);
 }
+bool ConnectionController::Impl::on_deployment_path() const noexcept {
+  return phase_ == connect::Phase::Deploying && deploy_stage_ < kDeployStages &&
+         sc_.deployment == ConnectionScenario::Deployment::SafePath;
+}
+
 bool ConnectionController::Impl::following() const noexcept {
   using connect::Phase;
   return phase_ == Phase::Deploying || phase_ == Phase::Pursuit || phase_ == Phase::Approach ||
@@ -506,19 +513,20 @@ double ConnectionController::Impl::stop_clearance(double t, double span, const J
 // manifold will be (the scenario's future, as stop_clearance), with its present joint-space
 // following error held. The arm's shape changes as it follows the manifold (the outboard arm
 // over the LNGC's rail as the manifold heaves): a closing that the following itself will undo
-// is not a danger; a target or a path that leads the arm into an obstacle, or an arm that falls
-// behind, is.
+// is not a danger; a target or a path that leads the arm into an obstacle, or an arm already
+// behind it (the error held), is.
 double ConnectionController::Impl::track_clearance(double t, double span, const kin::JointReadings& q,
                                                    const Eigen::Isometry3d& X_m_est,
                                                    const kin::FlngAttitude& att_est) {
-  const bool on_path = phase_ == connect::Phase::Deploying && deploy_stage_ < kDeployStages &&
-                       sc_.deployment == ConnectionScenario::Deployment::SafePath;
-  const Eigen::Vector3d offset = on_path ? carrot_from_target_ : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d offset = on_deployment_path() ? carrot_from_target_ : Eigen::Vector3d::Zero();
   // The point followed now, whose IK the joints' error is taken against.
   Eigen::Isometry3d followed = kin::target_in_front_of_manifold(X_m_est, procedure_.target_distance());
   followed.translation() += offset;
   const kin::IkResult now = kin::inverse_kinematics(model_, followed, att_est);
-  if (!now.ok()) return monitored_clearance(evaluate(*collision_, installation_, q, att_est, X_m_est), phase_, leaving_no_go_);
+  if (!now.ok()) {  // no followed pose to take the error against: the clearance now
+    return monitored_clearance(evaluate(*collision_, installation_, q, att_est, X_m_est), phase_,
+                               leaving_no_go_);
+  }
   const bool predicted = sample_future(t, span);
   double smallest = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kStopSamples; ++k) {
@@ -543,11 +551,10 @@ double ConnectionController::Impl::track_clearance(double t, double span, const 
 // The clearance monitor, on what the controller knows (the encoders, the estimated manifold and
 // attitude): the phase's clearance now and, refreshed with every total-station sample, how
 // much of it a stop begun now uses up (the stop followed against the manifold's future:
-// stop_clearance) and how much the present closing would (the clearance's closing speed,
-// smoothed, held over the stop's time). The first sees a stopped arm the manifold will come
-// at; the second an arm that closes on an obstacle, which a tracking arm near a moving
-// manifold does not, and a manifold that moves faster than a retreat can outrun once the arm
-// has stopped.
+// stop_clearance) and how much the arm's present motion would over the stop's time (a
+// following arm: where the followed point takes it, track_clearance; the conservative monitor,
+// and a stopped or returning arm: the clearance's closing speed, smoothed, held). The first
+// sees a stopped arm the manifold will come at; the second an arm that closes on an obstacle.
 void ConnectionController::Impl::watch_clearance(double t, connect::CycleInput& in,
                                     const Eigen::Isometry3d& X_m_est,
                                     const kin::FlngAttitude& att_est) {
@@ -578,8 +585,6 @@ void ConnectionController::Impl::watch_clearance(double t, connect::CycleInput& 
                         (phase_ == connect::Phase::Stopped ? kRetreatStartS : stop.time_s);
     span_s_ = span;
     stop_distance_m_ = std::max(0.0, c - stop_clearance(t, span, stop, q, X_m_est, att_est));
-    // A following arm closes as the followed point takes it (the conservative monitor, for a
-    // sea faster than the joints, and a stopped or returning arm: at its present closing speed).
     const bool judged_on_following =
         following() && !procedure_.options().clearance_conservative;
     closing_distance_m_ =
@@ -623,8 +628,7 @@ void ConnectionController::Impl::follow_target(long k, double t, const Eigen::Is
   } else {
     ++log_.metrics.ik_failures;
   }
-  if (phase_ == connect::Phase::Deploying && deploy_stage_ < kDeployStages &&
-      sc_.deployment == ConnectionScenario::Deployment::SafePath) {
+  if (on_deployment_path()) {
     deploy_toward(X_t_est, att_est);
     return;
   }

@@ -113,7 +113,7 @@ void SensorSimulator::sample(double t, const FaultSchedule& faults) {
     if (!faults.active(FaultKind::TotalStationDropout, t)) {
       PoseVector v = pose_vector(motion_.at(std::max(0.0, t - ts_spec_.latency_s)).X_0m);
       const double range = Eigen::Vector3d(v[0], v[1], v[2]).norm();
-      const double sigma = ts_spec_.noise_m + 1e-6 * ts_spec_.noise_ppm * range;
+      const double sigma = total_station_sigma(ts_spec_, range);
       for (int i = 0; i < 3; ++i) v[i] += noise_.normal(0.0, sigma);
       for (int i = 3; i < 6; ++i) v[i] += noise_.normal(0.0, sigma);  // prisms ~1 m apart
       double outlier = 0.0;

@@ -15,10 +15,12 @@
 namespace mla::otg {
 namespace {
 
+using testing::AxesProblem;
 using testing::Case;
 using testing::check_trajectory;
 using testing::csv_row;
 using testing::log_uniform;
+using testing::random_axes;
 using testing::random_case;
 using testing::scaled;
 
@@ -138,17 +140,15 @@ TEST(PositionRange, SynchronizedAxesStayInside) {
   int ok = 0, limited = 0;
   for (int i = 0; i < problems; ++i) {
     const std::size_t axes = 1 + rng.index(7);
-    std::vector<State> starts(axes);
-    std::vector<double> targets(axes);
-    std::vector<Limits> limits(axes);
-    std::vector<PositionRange> ranges(axes);
-    for (std::size_t k = 0; k < axes; ++k) {
+    std::vector<PositionRange> ranges;
+    const AxesProblem problem = random_axes(axes, [&] {  // each axis' range drawn after its case
       const Case c = random_case(rng, true);
-      starts[k] = c.start;
-      targets[k] = c.target;
-      limits[k] = c.limits;
-      ranges[k] = random_range(rng, c, false);
-    }
+      ranges.push_back(random_range(rng, c, false));
+      return c;
+    });
+    const std::vector<State>& starts = problem.starts;
+    const std::vector<double>& targets = problem.targets;
+    const std::vector<Limits>& limits = problem.limits;
     SyncOptions options;
     options.ranges = ranges;
     options.time_step = i % 3 == 0 ? 0.03 : 0.0;

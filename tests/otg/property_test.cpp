@@ -20,10 +20,12 @@
 namespace mla::otg {
 namespace {
 
+using testing::AxesProblem;
 using testing::Case;
 using testing::check_trajectory;
 using testing::csv_row;
 using testing::log_uniform;
+using testing::random_axes;
 using testing::scaled;
 
 enum class StartKind : int { Inside, BeyondVelocity, NaturalBeyond, BeyondAcceleration, Count };
@@ -171,18 +173,16 @@ TEST(SynchronizedProperty, EveryStartGivesOneCommonDuration) {
   Tally tally;
   for (int i = 0; i < cases; ++i) {
     const std::size_t axes = 1 + rng.index(7);
-    std::vector<State> starts(axes);
-    std::vector<double> targets(axes);
-    std::vector<Limits> limits(axes);
-    std::vector<Case> problems(axes);
+    const AxesProblem drawn = random_axes(axes, [&] {
+      return random_problem(rng, static_cast<StartKind>(rng.index(static_cast<int>(StartKind::Count))));
+    });
+    const std::vector<Case>& problems = drawn.cases;
+    const std::vector<State>& starts = drawn.starts;
+    const std::vector<double>& targets = drawn.targets;
+    const std::vector<Limits>& limits = drawn.limits;
     double slowest = 0.0;
     bool solvable = true;
     for (std::size_t k = 0; k < axes; ++k) {
-      problems[k] =
-          random_problem(rng, static_cast<StartKind>(rng.index(static_cast<int>(StartKind::Count))));
-      starts[k] = problems[k].start;
-      targets[k] = problems[k].target;
-      limits[k] = problems[k].limits;
       Trajectory alone;
       solvable = solvable && generate_time_optimal(starts[k], targets[k], limits[k], alone).ok();
       slowest = std::max(slowest, alone.duration());

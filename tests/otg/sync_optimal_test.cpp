@@ -17,10 +17,12 @@
 namespace mla::otg {
 namespace {
 
+using testing::AxesProblem;
 using testing::Case;
 using testing::check_trajectory;
 using testing::csv_row;
 using testing::oracle;
+using testing::random_axes;
 using testing::random_case;
 using testing::scaled;
 
@@ -71,17 +73,14 @@ TEST(SyncOptimal, MatchesTheOracleOnRandomMovingStarts) {
   double worst = 0.0;
   for (int i = 0; i < problems; ++i) {
     const std::size_t axes = 2 + rng.index(6);
-    std::vector<State> starts(axes);
-    std::vector<double> targets(axes);
-    std::vector<Limits> limits(axes);
+    const AxesProblem drawn = random_axes(axes, [&] { return moving_case(rng); });
+    const std::vector<State>& starts = drawn.starts;
+    const std::vector<double>& targets = drawn.targets;
+    const std::vector<Limits>& limits = drawn.limits;
     std::vector<double> alone(axes);
     for (std::size_t k = 0; k < axes; ++k) {
-      const Case c = moving_case(rng);
-      starts[k] = c.start;
-      targets[k] = c.target;
-      limits[k] = c.limits;
       Trajectory t;
-      ASSERT_TRUE(generate_time_optimal(c.start, c.target, c.limits, t).ok());
+      ASSERT_TRUE(generate_time_optimal(starts[k], targets[k], limits[k], t).ok());
       alone[k] = t.duration();
     }
     // The oracle (slow) on the axes that can be the slowest: those within 1 % of the slowest

@@ -15,10 +15,12 @@
 namespace mla::otg {
 namespace {
 
+using testing::AxesProblem;
 using testing::Case;
 using testing::check_trajectory;
 using testing::csv_row;
 using testing::oracle;
+using testing::random_axes;
 using testing::random_case;
 using testing::scaled;
 
@@ -61,17 +63,12 @@ TEST(DiscreteDuration, SynchronizedIsTheSmallestMultipleEveryAxisMeets) {
   const int problems = scaled(1500);
   for (int i = 0; i < problems; ++i) {
     const std::size_t axes = 1 + rng.index(7);
-    std::vector<State> starts(axes);
-    std::vector<double> targets(axes);
-    std::vector<Limits> limits(axes);
+    const AxesProblem problem = random_axes(axes, [&] { return random_case(rng, true); });
+    const std::vector<State>& starts = problem.starts;
+    const std::vector<double>& targets = problem.targets;
+    const std::vector<Limits>& limits = problem.limits;
     double slowest = 0.0;
-    for (std::size_t k = 0; k < axes; ++k) {
-      const Case c = random_case(rng, true);
-      starts[k] = c.start;
-      targets[k] = c.target;
-      limits[k] = c.limits;
-      slowest = std::max(slowest, oracle(c).duration);
-    }
+    for (const Case& c : problem.cases) slowest = std::max(slowest, oracle(c).duration);
     SyncOptions options;
     options.time_step = random_step(rng, i);
     std::vector<Trajectory> out(axes);
@@ -152,15 +149,15 @@ TEST(PhaseSync, CollinearStartsMoveOnAStraightLine) {
   int phase = 0, fallback = 0;
   for (int i = 0; i < problems; ++i) {
     const std::size_t axes = 2 + rng.index(6);
-    std::vector<State> starts(axes);
-    std::vector<double> targets(axes);
-    std::vector<Limits> limits(axes);
-    for (std::size_t k = 0; k < axes; ++k) {
-      const Case c = random_case(rng, k % 2 == 0);
-      starts[k] = {c.start.p, 0.0, 0.0};
-      targets[k] = c.target;
-      limits[k] = c.limits;
-    }
+    std::size_t drawn = 0;
+    AxesProblem problem = random_axes(axes, [&] {  // starts at rest, every other axis asymmetric
+      Case c = random_case(rng, drawn++ % 2 == 0);
+      c.start = {c.start.p, 0.0, 0.0};
+      return c;
+    });
+    std::vector<State>& starts = problem.starts;
+    std::vector<double>& targets = problem.targets;
+    std::vector<Limits>& limits = problem.limits;
     if (i % 7 == 3) targets[0] = starts[0].p;  // an axis that does not move
     const int kind = i % 4;  // 0, 1: at rest; 2: collinear moving start; 3: not collinear
     std::size_t ref = 0;

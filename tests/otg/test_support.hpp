@@ -65,6 +65,27 @@ inline Case random_case(core::Random& rng, bool symmetric) {
   return c;
 }
 
+// A problem of several axes in generate_synchronized's arrays, each axis a case of `draw()`
+// (called once per axis, in order: a draw may take more from the same generator).
+struct AxesProblem {
+  std::vector<Case> cases;
+  std::vector<State> starts;
+  std::vector<double> targets;
+  std::vector<Limits> limits;
+};
+template <typename Draw>
+AxesProblem random_axes(std::size_t axes, Draw&& draw) {
+  AxesProblem p;
+  for (std::size_t k = 0; k < axes; ++k) {
+    const Case c = draw();
+    p.cases.push_back(c);
+    p.starts.push_back(c.start);
+    p.targets.push_back(c.target);
+    p.limits.push_back(c.limits);
+  }
+  return p;
+}
+
 // True when the start is inside the limits: |a| <= a_max, |v| <= v_max and the natural
 // velocity |v + a|a|/(2 j_max)| <= v_max (relative tolerance `tol`).
 inline bool starts_inside(const State& s, const Limits& l, double tol = 1e-12) {

@@ -11,8 +11,10 @@
 namespace mla::otg {
 namespace {
 
+using testing::AxesProblem;
 using testing::Case;
 using testing::expect_valid;
+using testing::random_axes;
 using testing::random_case;
 using testing::scaled;
 
@@ -121,15 +123,12 @@ TEST(Synchronized, AllAxesEndTogetherAtTheSlowestDuration) {
   const int cases = scaled(3000);
   for (int i = 0; i < cases; ++i) {
     const std::size_t axes = 1 + rng.index(7);
-    std::vector<State> starts(axes);
-    std::vector<double> targets(axes);
-    std::vector<Limits> limits(axes);
+    const AxesProblem problem = random_axes(axes, [&] { return random_case(rng, true); });
+    const std::vector<State>& starts = problem.starts;
+    const std::vector<double>& targets = problem.targets;
+    const std::vector<Limits>& limits = problem.limits;
     double slowest = 0.0;
-    for (std::size_t k = 0; k < axes; ++k) {
-      const Case c = random_case(rng, true);
-      starts[k] = c.start;
-      targets[k] = c.target;
-      limits[k] = c.limits;
+    for (const Case& c : problem.cases) {
       Trajectory alone;
       ASSERT_TRUE(generate_time_optimal(c.start, c.target, c.limits, alone).ok());
       slowest = std::max(slowest, alone.duration());

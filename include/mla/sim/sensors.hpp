@@ -31,6 +31,13 @@ struct SensorSpec {
   double outlier_m = 0.3;      // watchdog: a jump beyond this is an outlier [m] (IMU: [rad])
 };
 
+// The total station's noise on each DoF of the manifold pose at `range_m` [m] from it (1 sigma;
+// m on the positions and, its prisms about 1 m apart, rad on the angles): noise_m + noise_ppm of
+// the range.
+[[nodiscard]] inline double total_station_sigma(const SensorSpec& spec, double range_m) noexcept {
+  return spec.noise_m + 1e-6 * spec.noise_ppm * range_m;
+}
+
 // ValveStuck: a hydraulic joint's spool valve stuck closed (its command held at zero), the
 // joint stops while its reference goes on: the following-error monitor must stop the arm.
 enum class FaultKind { TotalStationDropout, TotalStationOutlier, ImuFrozen, EmergencyStop, ValveStuck };

@@ -3,9 +3,10 @@
 #  MLA_SANITIZE: sanitizers, e.g. "address;undefined". Any finding aborts the program
 #    (-fno-sanitize-recover=all), so a test with a memory error or undefined behaviour fails;
 #    frame pointers keep the reports' stack traces complete. GCC or clang.
-#  MLA_FUZZ: the libFuzzer binaries (clang only). Every library gets libFuzzer's coverage
-#    instrumentation (-fsanitize=fuzzer-no-link), so the fuzzer is guided by the parsers' own
-#    branches; fuzz/CMakeLists.txt links each harness with libFuzzer's main.
+#  MLA_FUZZ: the libFuzzer binaries (clang only). The libraries' parsers get libFuzzer's
+#    coverage instrumentation (-fsanitize=fuzzer-no-link, the PARSERS of mla_add_module), so
+#    the fuzzer is guided by their own branches; fuzz/CMakeLists.txt links each harness with
+#    libFuzzer's main.
 set(MLA_SANITIZE_LINK_OPTIONS "")
 if(MLA_SANITIZE)
   list(JOIN MLA_SANITIZE "," mla_sanitizers)
@@ -26,5 +27,4 @@ if(MLA_FUZZ)
     message(FATAL_ERROR "MLA_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14; "
                         "`make fuzz` configures it")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()

@@ -64,17 +64,25 @@ sim::ConnectionResult serve_plant(const sim::ConnectionScenario& sc,
   data.status = plc::PlantStatus::Running;
   bool held_before = false, deployed = false;
   connect::Phase phase = connect::Phase::Parked;
-  for (long k = 0; k < steps && !stop.load(std::memory_order_relaxed); ++k) {
-    const double t = static_cast<double>(k) * te;
-    // The sensors and the operator at t, published for the controller's next cycle.
+  // The sensors and the operator at t, published for the controller's next cycle.
+  auto publish_sensed = [&](double t) {
     const sim::PlantOutput sensed = plant.sense(t);
     if (sensed.total_station) station.set_measurement({*sensed.total_station, t});
     if (sensed.imu) (void)imu.push({*sensed.imu, t});
     if (sensed.command != connect::Command::None) server.press(button_of(sensed.command));
-    ++data.heartbeat;
     data.plant_time_s = t;
     data.encoder_rad = sensed.encoders_rad;
     data.inclinometer_rad = sensed.inclinometer_rad;
+  };
+  // The scenario's clock starts with the controller's first command: until then the plant
+  // serves its state at t = 0 (the heartbeat running, the valves closed by the watchdog) and
+  // nothing moves, the sea neither. A run over the links then meets the sea as the in-process
+  // run does, however long the controller takes to start (its predictor's training).
+  bool started = false;
+  publish_sensed(0.0);
+  for (long k = 0; k < steps && !stop.load(std::memory_order_relaxed);) {
+    const double t = static_cast<double>(k) * te;
+    ++data.heartbeat;
     server.publish(data);
     serve_until_deadline();
     // The period from t: the controller's last command, or the watchdog's hold.
@@ -97,6 +105,8 @@ sim::ConnectionResult serve_plant(const sim::ConnectionScenario& sc,
                   ((server.coils() & plc::Button::EmergencyStop) ? plc::PlantStatus::EmergencyStopCircuit
                                                                  : 0) |
                   (cycle.status.procedure.clamp_closed ? plc::PlantStatus::ClampClosed : 0);
+    started = started || server.last_command().has_value();
+    if (!started) continue;
     phase = cycle.status.procedure.phase;
     deployed = deployed || phase != connect::Phase::Parked;
     cycle.status.deployed = deployed;
@@ -106,6 +116,8 @@ sim::ConnectionResult serve_plant(const sim::ConnectionScenario& sc,
       stats.finished = true;
       break;
     }
+    ++k;
+    if (k < steps) publish_sensed(static_cast<double>(k) * te);
   }
   // The end of the scenario: the status bit, served (the heartbeat going on) for linger_s.
   data.status |= plc::PlantStatus::EndOfScenario;

@@ -32,6 +32,7 @@ add_custom_command(
 mla_add_module(NAME hmi
   SOURCES frame.cpp alarm_list.cpp command_gate.cpp scene.cpp live_feed.cpp replay.cpp server.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/assets.cpp
+  PARSERS command_gate.cpp
   PUBLIC_DEPS mla::sim
   PRIVATE_DEPS mla::core mla::connect ${HTTPLIB_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(mla_hmi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,6 +4,6 @@ if(NOT TARGET mla::sea OR NOT TARGET mla::viz)
   message(FATAL_ERROR "the ident module needs the sea and viz modules (MLA_ENABLE_MODULES)")
 endif()
 mla_add_module(NAME ident
-  SOURCES table.cpp frf.cpp step.cpp gain_curve.cpp chirp.cpp modes.cpp
+  SOURCES table.cpp frf.cpp step.cpp gain_curve.cpp chirp.cpp modes.cpp PARSERS table.cpp
   PUBLIC_DEPS mla::viz Eigen3::Eigen
   PRIVATE_DEPS mla::core mla::sea)

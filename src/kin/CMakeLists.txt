@@ -31,6 +31,7 @@ file(CONFIGURE OUTPUT ${kin_generated} CONTENT "${kin_content}" @ONLY)
 mla_add_module(NAME kin
   SOURCES dh.cpp calibration.cpp loading_arm.cpp loading_arm_calibrated.cpp serial_arm.cpp arm_file.cpp inertia.cpp pose_input.cpp ${kin_generated}
     serial_dls_ik.cpp
+  PARSERS arm_file.cpp calibration.cpp inertia.cpp pose_input.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS mla::core yaml-cpp nlohmann_json::nlohmann_json)
 

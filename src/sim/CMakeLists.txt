@@ -8,6 +8,7 @@ mla_add_module(NAME sim
           scenario_checks.cpp dynamics_study.cpp hydraulic_joints.cpp residual_swing.cpp
           clearance.cpp connection_controller.cpp connection_plant.cpp
           connection_recorder.cpp
+  PARSERS scenario_file.cpp scenario_checks.cpp
   PUBLIC_DEPS mla::otg mla::sea mla::kin mla::dyn mla::joint mla::predict mla::plan mla::connect
               mla::viz
   PRIVATE_DEPS nlohmann_json::nlohmann_json yaml-cpp)

@@ -3,7 +3,8 @@
 // the same interfaces as a real installation: the PLC's Modbus TCP server (mla::plc: encoders,
 // status, the deck's buttons, the valve commands), the total station's GeoCOM-style server and
 // the IMU's $PASHR stream (mla::sensorlink). It ticks at the controller period on an
-// absolute-deadline clock, K times faster than real time with a time scale K. The PLC's
+// absolute-deadline clock, K times faster than real time with a time scale K. The scenario's
+// clock (the sea, the operator's script) starts with the controller's first command. The PLC's
 // watchdog: no command written for `command_timeout_s` of plant time closes the valves (the
 // joints hold). It raises the end-of-scenario status bit when the operator's script is over
 // (or at the scenario's duration), serves on for `linger_s` of real time so that the

@@ -247,9 +247,10 @@ def test_a_link_that_talks_garbage_gives_an_alarm_and_a_controlled_stop(procs, l
 
 def test_pymodbus_reads_the_plant_and_presses_a_button(procs):
     """An independent Modbus peer (pymodbus) on the simulator's register map (docs/plc.md):
-    the heartbeat and the plant time move together, the encoders read the OLAF's parking pose
-    (phi 0, alpha 90, beta 80 deg), the watchdog's bit is up without a controller, and a
-    button's coil written by the peer is mirrored in the buttons register."""
+    without a controller the heartbeat moves and the plant time holds at 0 (the scenario's
+    clock starts with the controller's first command), the encoders read the OLAF's parking
+    pose (phi 0, alpha 90, beta 80 deg), the watchdog's bit is up, and a button's coil written
+    by the peer is mirrored in the buttons register."""
     import math
     import struct
     sys.path.insert(0, os.path.join(HERE, "..", "plc"))
@@ -273,9 +274,8 @@ def test_pymodbus_reads_the_plant_and_presses_a_button(procs):
     time.sleep(0.3)
     b = block()
     for regs in (a, b):
-        heartbeat, time_ms = regs[0], (regs[3] << 16) | regs[4]
-        assert time_ms == (heartbeat - 1) * 30, (heartbeat, time_ms)
-    assert b[0] > a[0]
+        assert (regs[3] << 16) | regs[4] == 0, regs[3:5]  # the plant time [ms]
+    assert b[0] > a[0] + 5, (a[0], b[0])  # the heartbeat, at one count per 30 ms / K
     assert b[1] & 1 and b[1] & 2, b[1]  # running; valves closed by the watchdog
     encoders = [math.degrees(f32(b[5 + 2 * j:7 + 2 * j])) for j in range(4)]
     for got, want in zip(encoders[:3], (0.0, 90.0, 80.0)):

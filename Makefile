@@ -54,8 +54,10 @@ sanitize-configure: deps
 
 # The browser cases (label browser) run in `make test` only: under the sanitizers the C++ they
 # reach is the screen's server, which hmi_server_test drives over HTTP there, and a page
-# rendered in software beside an instrumented controller and plant costs minutes.
-SANITIZE_CTEST_ARGS ?= -LE browser
+# rendered in software beside an instrumented controller and plant costs minutes. So does the
+# connection in the loop (label realtime), whose error at the clamp against the in-process run
+# the instrumented processes' missed deadlines double.
+SANITIZE_CTEST_ARGS ?= -LE "browser|realtime"
 
 test-sanitize: sanitize-configure
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)

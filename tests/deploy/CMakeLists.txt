@@ -21,4 +21,8 @@ if(MLA_BUILD_APPS)
     set_tests_properties(deploy_hil_${case} PROPERTIES TIMEOUT 900 LABELS "deploy;hil"
                          RUN_SERIAL TRUE ENVIRONMENT "MLA_HIL_TIME_SCALE=${MLA_HIL_TIME_SCALE}")
   endforeach()
+  # The connection's quality against the in-process run is a real-time figure (label
+  # realtime): the sanitizer stage, where the instrumented processes miss deadlines, leaves it
+  # to the Release stage (the link code it reaches runs there in the other cases).
+  set_property(TEST deploy_hil_dcma_connection APPEND PROPERTY LABELS realtime)
 endif()

@@ -56,8 +56,9 @@ sanitize-configure: deps
 # reach is the screen's server, which hmi_server_test drives over HTTP there, and a page
 # rendered in software beside an instrumented controller and plant costs minutes. So does the
 # connection in the loop (label realtime), whose error at the clamp against the in-process run
-# the instrumented processes' missed deadlines double.
-SANITIZE_CTEST_ARGS ?= -LE "browser|realtime"
+# the instrumented processes' missed deadlines double; and the flags' contract (label startups),
+# about 700 starts of an instrumented `mla` that each end in a refusal.
+SANITIZE_CTEST_ARGS ?= -LE "browser|realtime|startups"
 
 test-sanitize: sanitize-configure
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)

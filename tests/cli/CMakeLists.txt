@@ -12,7 +12,9 @@ endforeach()
 # The numeric flags of every subcommand (one shared mechanism, apps/mla/cli_flags.hpp).
 add_test(NAME flags_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flags_cli_test.sh
          $<TARGET_FILE:mla> ${CMAKE_CURRENT_BINARY_DIR}/flags_cli)
-set_tests_properties(flags_cli PROPERTIES TIMEOUT 600 LABELS cli
+# About 700 starts of `mla` that each end in the flag's refusal (label startups): the sanitizer
+# stage leaves them to the Release stage (the number reader, core::parse_double, is fuzzed).
+set_tests_properties(flags_cli PROPERTIES TIMEOUT 600 LABELS "cli;startups"
   ENVIRONMENT "MLA_SOURCE_DIR=${PROJECT_SOURCE_DIR};MLA_DATA_DIR=${MLA_DEFAULT_DATA_DIR}")
 # `mla joint swing` (the residual swing experiment, src/sim/residual_swing.cpp).
 add_test(NAME joint_swing_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/joint_swing_cli_test.sh

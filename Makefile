@@ -54,10 +54,11 @@ sanitize-configure: deps
 
 # The browser cases (label browser) run in `make test` only: under the sanitizers the C++ they
 # reach is the screen's server, which hmi_server_test drives over HTTP there, and a page
-# rendered in software beside an instrumented controller and plant costs minutes. So does the
-# connection in the loop (label realtime), whose error at the clamp against the in-process run
-# the instrumented processes' missed deadlines double; and the flags' contract (label startups),
-# about 700 starts of an instrumented `mla` that each end in a refusal.
+# rendered in software beside an instrumented controller and plant costs minutes. Two more
+# run there only: the connection in the loop (label realtime), whose error at the clamp against
+# the in-process run doubles when the instrumented processes miss deadlines; and the flags'
+# contract (label startups), about 700 starts of an instrumented `mla` that each end in a
+# refusal (the number reader is fuzzed).
 SANITIZE_CTEST_ARGS ?= -LE "browser|realtime|startups"
 
 test-sanitize: sanitize-configure

@@ -1,19 +1,21 @@
 // A counting global operator new for the allocation tests of the real-time paths: include this
 // header in exactly one source file of a test executable, then wrap the code under test in an
 // AllocationScope and read its count. Every form of operator new is replaced, so that nothing
-// allocates unseen (aligned and nothrow forms included).
+// allocates unseen (aligned and nothrow forms included). A scope counts the allocations of its
+// own thread only: a peer on another thread of the test (a simulated sensor accepting the client)
+// is not the code under test.
 #pragma once
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
 namespace mla::test {
 
-inline std::atomic<long> g_allocations{0};
-inline std::atomic<bool> g_counting_allocations{false};
+inline thread_local long g_allocations = 0;
+inline thread_local bool g_counting_allocations = false;
 
-// Counts the allocations made between its construction and count() (or its destruction).
+// Counts the allocations this thread makes between its construction and count() (or its
+// destruction).
 class AllocationScope {
  public:
   AllocationScope() noexcept {
@@ -23,12 +25,11 @@ class AllocationScope {
   ~AllocationScope() { g_counting_allocations = false; }
   AllocationScope(const AllocationScope&) = delete;
   AllocationScope& operator=(const AllocationScope&) = delete;
-  [[nodiscard]] long count() const noexcept { return g_allocations.load(); }
-
+  [[nodiscard]] long count() const noexcept { return g_allocations; }
 };
 
 inline void* counted_allocation(std::size_t n, std::size_t alignment = 0) {
-  if (g_counting_allocations.load(std::memory_order_relaxed)) ++g_allocations;
+  if (g_counting_allocations) ++g_allocations;
   if (n == 0) n = 1;
   void* p = alignment > alignof(std::max_align_t)
                 ? std::aligned_alloc(alignment, (n + alignment - 1) / alignment * alignment)

@@ -5,9 +5,11 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
-# A compiler cache speeds up rebuilds when the machine has one; nothing needs it.
+# A compiler cache speeds up rebuilds when the machine has one; nothing needs it. Without one,
+# the headers the suites and the tool share are precompiled instead (ccache does not cache a
+# translation unit that uses a precompiled header).
 CCACHE := $(shell command -v ccache 2>/dev/null)
-LAUNCHER := $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
+LAUNCHER := $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE) -DMLA_PRECOMPILE_HEADERS=OFF)
 
 # The sanitizer build: clang with ASan + UBSan, optimized (the suite must stay quick), line
 # tables for the reports' stack traces, every finding fatal (cmake/MlaSanitizers.cmake). The

@@ -40,14 +40,43 @@ function(mla_add_module)
   set_property(GLOBAL APPEND PROPERTY MLA_INSTALLED_MODULES ${M_NAME})
 endfunction()
 
-# mla_add_test(NAME <name> SOURCES <files...> LIBS <targets...> [TIMEOUT <s>])
-# One GoogleTest executable registered as one CTest test, labelled with its module.
+# The headers every test suite includes, GoogleTest's and Eigen's above all: precompiled once,
+# in mla_test_headers, and reused by every suite (with MLA_PRECOMPILE_HEADERS). Parsing them
+# was about a fifth of each suite's compile time.
+set(MLA_TEST_PRECOMPILED_HEADERS <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <algorithm>
+    <array> <cmath> <cstdio> <filesystem> <fstream> <limits> <memory> <numbers> <optional>
+    <sstream> <stdexcept> <string> <vector>)
+
+# mla_add_test_headers(): the target whose precompiled headers the suites reuse (the suites'
+# flags, an empty source); call it before the first mla_add_test.
+function(mla_add_test_headers)
+  if(NOT MLA_PRECOMPILE_HEADERS)
+    return()
+  endif()
+  set(source ${PROJECT_BINARY_DIR}/mla_test_headers.cpp)
+  file(CONFIGURE OUTPUT ${source} CONTENT "// The precompiled headers of the test suites.\n")
+  add_library(mla_test_headers STATIC ${source})
+  target_compile_options(mla_test_headers PRIVATE ${MLA_WARNINGS})
+  target_compile_features(mla_test_headers PRIVATE cxx_std_20)
+  target_link_libraries(mla_test_headers PRIVATE GTest::gtest Eigen3::Eigen)
+  target_precompile_headers(mla_test_headers PRIVATE ${MLA_TEST_PRECOMPILED_HEADERS})
+endfunction()
+
+# mla_add_test(NAME <name> SOURCES <files...> LIBS <targets...> [TIMEOUT <s>] [LABEL <label>]
+#              [ARGS <arguments...>])
+# One GoogleTest executable registered as one CTest test (run with ARGS), labelled with its
+# module.
 function(mla_add_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT;LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;LABEL" "SOURCES;LIBS;ARGS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_compile_options(${T_NAME} PRIVATE ${MLA_WARNINGS})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  if(TARGET mla_test_headers)
+    # Eigen's include path too: a suite that does not otherwise see Eigen reads the headers.
+    target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen)
+    target_precompile_headers(${T_NAME} REUSE_FROM mla_test_headers)
+  endif()
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()

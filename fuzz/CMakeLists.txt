@@ -12,7 +12,13 @@ if(MLA_FUZZ)
   add_custom_target(fuzz_all)
 endif()
 
+# The regression tests' driver, compiled once for all of them.
+add_library(fuzz_regression_main OBJECT regression_main.cpp)
+target_compile_options(fuzz_regression_main PRIVATE ${MLA_WARNINGS})
+
 # mla_add_fuzzer(NAME <name> SOURCES <name>_fuzz.cpp [more...] LIBS <targets...>)
+# The harness is compiled once (with MLA_FUZZ, with libFuzzer's coverage instrumentation) and
+# linked into both programs.
 function(mla_add_fuzzer)
   cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS" ${ARGN})
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${F_NAME})
@@ -21,8 +27,12 @@ function(mla_add_fuzzer)
   if(NOT IS_DIRECTORY ${corpus})
     message(FATAL_ERROR "fuzz harness ${F_NAME}: its seed corpus ${corpus} is missing")
   endif()
-  add_executable(fuzz_${F_NAME}_regression ${F_SOURCES} regression_main.cpp)
-  target_compile_options(fuzz_${F_NAME}_regression PRIVATE ${MLA_WARNINGS})
+  add_library(fuzz_${F_NAME}_harness OBJECT ${F_SOURCES})
+  target_compile_options(fuzz_${F_NAME}_harness PRIVATE ${MLA_WARNINGS}
+                         $<$<BOOL:${MLA_FUZZ}>:-fsanitize=fuzzer-no-link>)
+  target_link_libraries(fuzz_${F_NAME}_harness PRIVATE ${F_LIBS})
+  add_executable(fuzz_${F_NAME}_regression $<TARGET_OBJECTS:fuzz_${F_NAME}_harness>
+                 $<TARGET_OBJECTS:fuzz_regression_main>)
   target_link_libraries(fuzz_${F_NAME}_regression PRIVATE ${F_LIBS})
   set(folders ${corpus})
   if(EXISTS ${regressions})
@@ -31,8 +41,7 @@ function(mla_add_fuzzer)
   add_test(NAME fuzz_${F_NAME}_regression COMMAND fuzz_${F_NAME}_regression ${folders})
   set_tests_properties(fuzz_${F_NAME}_regression PROPERTIES LABELS fuzz TIMEOUT 300)
   if(MLA_FUZZ)
-    add_executable(fuzz_${F_NAME} ${F_SOURCES})
-    target_compile_options(fuzz_${F_NAME} PRIVATE ${MLA_WARNINGS} -fsanitize=fuzzer)
+    add_executable(fuzz_${F_NAME} $<TARGET_OBJECTS:fuzz_${F_NAME}_harness>)
     target_link_options(fuzz_${F_NAME} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_${F_NAME} PRIVATE ${F_LIBS})
     add_dependencies(fuzz_all fuzz_${F_NAME})

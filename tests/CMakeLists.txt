@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+mla_add_test_headers()
 # The time scale of the hardware-in-the-loop tests (deploy, hmi): lower in a sanitizer build,
 # whose processes are slower.
 set(MLA_HIL_TIME_SCALE 5)

@@ -15,6 +15,12 @@ endif()
 add_executable(mla main.cpp command_registry.cpp cli_flags.cpp stop_signals.cpp ${MLA_COMMAND_SOURCES})
 target_compile_options(mla PRIVATE ${MLA_WARNINGS})
 target_include_directories(mla PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# CLI11 and nlohmann/json, header-only, were half of each subcommand's compile time: parsed once.
+if(MLA_PRECOMPILE_HEADERS)
+  target_precompile_headers(mla PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>
+                            <Eigen/Geometry> <filesystem> <fstream> <optional> <string> <vector>)
+  set_source_files_properties(stop_signals.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 target_compile_definitions(mla PRIVATE MLA_DEFAULT_DATA_DIR="${MLA_DEFAULT_DATA_DIR}"
   MLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(MLA_WITH_PYTHON)

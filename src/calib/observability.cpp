@@ -54,7 +54,9 @@ Observability observability(const Eigen::MatrixXd& J, int pose_count) {
   }
   const Eigen::Index p = J.cols();
   Eigen::VectorXd s = Eigen::VectorXd::Zero(p);
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(J);
+  // Jacobi, not the divide-and-conquer BDCSVD: as accurate for these sizes (tens of columns),
+  // and BDCSVD cost a minute of compile time under the sanitizers.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
   s.head(svd.singularValues().size()) = svd.singularValues();
   return from_singular_values(s, pose_count, static_cast<double>(p) * 1e-15);
 }

@@ -34,3 +34,9 @@ if(TARGET mla::calib)
   set_tests_properties(calib_tools_cli PROPERTIES TIMEOUT 600 LABELS cli
     ENVIRONMENT "MLA_SOURCE_DIR=${PROJECT_SOURCE_DIR};MLA_DATA_DIR=${MLA_DEFAULT_DATA_DIR}")
 endif()
+# The longest start first (as in tests/sim).
+foreach(long predict_cli sim_cli install_cli)
+  if(TEST ${long})
+    set_tests_properties(${long} PROPERTIES COST 50)
+  endif()
+endforeach()

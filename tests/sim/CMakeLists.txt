@@ -1,5 +1,16 @@
-mla_add_test(NAME sim_pursuit_test SOURCES pursuit_test.cpp LIBS mla::sim LABEL sim)
-mla_add_test(NAME sim_connection_test SOURCES connection_test.cpp LIBS mla::sim LABEL sim)
+# The predicted reference against the oracle, half of the suite's time, is a CTest entry of its
+# own, so that both cores share the suite.
+set(oracle_case Pursuit.PredictedReferenceAgainstOracle)
+mla_add_test(NAME sim_pursuit_test SOURCES pursuit_test.cpp LIBS mla::sim LABEL sim
+             ARGS --gtest_filter=-${oracle_case})
+add_test(NAME sim_pursuit_oracle_test COMMAND sim_pursuit_test --gtest_filter=${oracle_case})
+set_tests_properties(sim_pursuit_oracle_test PROPERTIES TIMEOUT 600 LABELS sim)
+# Likewise the sine experiments over ten seeds, half of the connection suite's time.
+set(seed_sweep Connection.SineExperimentsConnectForTenSeeds)
+mla_add_test(NAME sim_connection_test SOURCES connection_test.cpp LIBS mla::sim LABEL sim
+             ARGS --gtest_filter=-${seed_sweep})
+add_test(NAME sim_connection_seeds_test COMMAND sim_connection_test --gtest_filter=${seed_sweep})
+set_tests_properties(sim_connection_seeds_test PROPERTIES TIMEOUT 600 LABELS sim)
 target_compile_definitions(sim_connection_test PRIVATE MLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(sim_pursuit_test PRIVATE MLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mla_add_test(NAME sim_scenario_file_test SOURCES scenario_file_test.cpp LIBS mla::sim LABEL sim)
@@ -20,3 +31,7 @@ mla_add_test(NAME sim_installation_file_test SOURCES installation_file_test.cpp 
 target_compile_definitions(sim_installation_file_test PRIVATE MLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mla_add_test(NAME sim_clearance_test SOURCES clearance_test.cpp LIBS mla::sim LABEL sim)
 mla_add_test(NAME sim_connection_controller_test SOURCES connection_controller_test.cpp LIBS mla::sim LABEL sim)
+# The longest suites start first (CTest runs the costliest first; a new build folder has no
+# measured costs), so that none is left running alone at the end.
+set_tests_properties(sim_connection_seeds_test sim_connection_test sim_pursuit_oracle_test
+                     sim_pursuit_test PROPERTIES COST 100)

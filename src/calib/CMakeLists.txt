@@ -7,5 +7,6 @@ mla_package_dependency(Ceres)
 mla_add_module(NAME calib
   SOURCES model.cpp campaign.cpp identification.cpp simulate.cpp calibration_file.cpp figures.cpp
           observability.cpp pose_selection.cpp base_frame.cpp iso9283.cpp
+  PARSERS calibration_file.cpp
   PUBLIC_DEPS mla::kin Eigen3::Eigen
   PRIVATE_DEPS mla::core mla::dyn mla::viz Ceres::ceres)

@@ -6,7 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "mla/core/yaml_reader.hpp"
 #include "mla/kin/calibration.hpp"
 
 namespace mla::calib {
@@ -37,13 +36,6 @@ std::size_t section_start(std::string_view text) noexcept {
     pos = eol + 1;
   }
   return std::string_view::npos;
-}
-
-Eigen::Isometry3d read_pose(const core::YamlMap& parent, const std::string& key) {
-  const core::YamlMap m = parent.map(key, {"xyz_m", "rpy_deg"});
-  const std::vector<double> t = m.numbers("xyz_m", 3, -1e6, 1e6);
-  const std::vector<double> r = m.numbers("rpy_deg", 3, -360.0, 360.0);
-  return kin::pose_from_xyz_rpy({t[0], t[1], t[2]}, {r[0] * kDeg, r[1] * kDeg, r[2] * kDeg});
 }
 
 }  // namespace
@@ -87,6 +79,8 @@ std::string calibrated_arm_text(std::string_view original, const CalibratedGeome
   return text + calibration_section(g, note);
 }
 
+// The section is read by the arm files' own reader (kin::parse_arm, mla/kin/calibration.hpp), so
+// that a file this accepts is one the kinematics, the simulations and the controller accept.
 CalibratedArm parse_calibrated_arm(std::string_view text, const std::string& source) {
   const std::size_t start = section_start(text);
   if (start == std::string_view::npos)
@@ -95,33 +89,28 @@ CalibratedArm parse_calibrated_arm(std::string_view text, const std::string& sou
   CalibratedArm out;
   out.nominal_text = std::string(text.substr(0, start));
   out.nominal = kin::parse_arm(out.nominal_text, source);
-  const int n = std::visit([](const auto& m) { return m.chain.joint_count; }, out.nominal);
-  const YAML::Node doc = core::parse_yaml(text, source);
-  // Only the section is checked here; the arm's keys were checked by kin's parser.
-  const core::YamlMap cal(doc["calibration"], "calibration", source,
-                          {"source", "dh_deviation", "tool_deviation", "base_frame",
-                           "compliance_rad_per_Nm"});
-  cal.read("source", out.note);
+  const kin::AnyArmModel calibrated = kin::parse_arm(text, source);
+  const kin::ArmCalibration* section = std::visit(
+      [](const auto& m) { return m.calibration ? &*m.calibration : nullptr; }, calibrated);
+  if (section == nullptr)  // a "calibration:" line that is not the document's key
+    throw std::invalid_argument(source + ": the `calibration:` line is not a top-level key");
+  const kin::ArmCalibration& c = *section;
+  out.note = c.source;
   CalibratedGeometry& g = out.geometry;
-  g.joint_count = n;
-  const YAML::Node rows = cal.node("dh_deviation");
-  if (!rows || !rows.IsSequence() || static_cast<int>(rows.size()) != n)
-    cal.fail("dh_deviation", "expected a list of " + std::to_string(n) + " rows (one per DH joint)");
-  for (int j = 0; j < n; ++j) {
-    const core::YamlMap row(rows[static_cast<std::size_t>(j)],
-                            "calibration.dh_deviation[" + std::to_string(j) + "]", source,
-                            {"alpha_deg", "d_m", "theta_deg", "r_m", "beta_deg"});
-    double* d = g.dh_deviation.data() + j * kPerJoint;
-    d[0] = row.number("alpha_deg", -180.0, 180.0) * kDeg;
-    d[1] = row.number("d_m", -1e3, 1e3);
-    d[2] = row.number("theta_deg", -180.0, 180.0) * kDeg;
-    d[3] = row.number("r_m", -1e3, 1e3);
-    d[4] = row.number("beta_deg", -180.0, 180.0) * kDeg;
+  g.joint_count = c.joint_count;
+  for (int j = 0; j < c.joint_count; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const kin::DhJoint& d = c.dh_deviation[k];
+    double* row = g.dh_deviation.data() + j * kPerJoint;
+    row[0] = d.alpha_rad;
+    row[1] = d.d_m;
+    row[2] = d.theta_offset_rad;
+    row[3] = d.r_m;
+    row[4] = d.beta_rad;
+    g.compliance_rad_per_nm[k] = c.compliance_rad_per_Nm[k];
   }
-  g.tool_deviation = read_pose(cal, "tool_deviation");
-  g.X_m0 = read_pose(cal, "base_frame");
-  const std::vector<double> c = cal.numbers("compliance_rad_per_Nm", n, -1.0, 1.0);
-  for (int j = 0; j < n; ++j) g.compliance_rad_per_nm[static_cast<std::size_t>(j)] = c[static_cast<std::size_t>(j)];
+  g.tool_deviation = c.tool_deviation;
+  g.X_m0 = c.X_m0;
   return out;
 }
 

@@ -6,5 +6,6 @@ endif()
 mla_add_module(NAME deploy
   SOURCES cycle_clock.cpp controller_config.cpp plc_mapping.cpp controller_process.cpp
           plant_server.cpp
+  PARSERS controller_config.cpp
   PUBLIC_DEPS mla::sim mla::plc
   PRIVATE_DEPS mla::core mla::sensorlink mla::hmi)

@@ -24,8 +24,9 @@ namespace mla::calib {
                                               const std::string& source_note);
 
 // An arm file with a calibration section: the nominal arm (the text before the section) and
-// the geometry of the section. Strict (core::YamlMap): unknown keys, wrong counts and
-// non-finite numbers are errors naming `source`, the line and the key.
+// the geometry of the section, read by the arm files' reader (kin::parse_arm): unknown keys,
+// wrong counts, non-finite or out-of-range numbers are errors naming `source`, the line and
+// the key.
 struct CalibratedArm {
   kin::AnyArmModel nominal;
   CalibratedGeometry geometry;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "mla/deploy/cycle_clock.hpp"
 #include "mla/deploy/plc_mapping.hpp"
@@ -120,8 +121,17 @@ sim::ConnectionResult run_controller(const ControllerConfig& config, const std::
   sim::ConnectionRecorder recorder(sc, arm);
   plc::PlcClient plc(config.plc.host, config.plc.port, config.register_map,
                      {config.plc_response_timeout_s, config.plc_reconnect_interval_s});
-  sensorlink::TotalStationClient station(config.total_station, sc.total_station.rate_hz,
+  // The station is asked kStationRequestsPerMeasurement times per measurement period: a new
+  // measurement then waits at most that fraction of a period for its request. Asked at its own
+  // rate, a measurement waited up to a whole period more than in the simulation, and at the
+  // clamp the arm followed a manifold that much older (true error 40-48 mm over the links
+  // against 17 mm in process). A reply with the time stamp of the last one is the same
+  // measurement, not a new sample.
+  constexpr double kStationRequestsPerMeasurement = 3.0;
+  sensorlink::TotalStationClient station(config.total_station,
+                                         kStationRequestsPerMeasurement * sc.total_station.rate_hz,
                                          config.total_station_reply_timeout_s);
+  double station_time_s = -std::numeric_limits<double>::infinity();  // of the last new sample
   sensorlink::ImuClient imu(config.imu, sc.imu.timeout_s);
   const double te = sc.controller_period_s;
   CycleClock clock(te, config.time_scale);
@@ -178,7 +188,9 @@ sim::ConnectionResult run_controller(const ControllerConfig& config, const std::
     sim::ControllerInput input;
     input.t_s = t;
     const double now = clock.now_s();
-    if (station.poll(now) == sensorlink::TotalStationClient::Event::Sample) {
+    if (station.poll(now) == sensorlink::TotalStationClient::Event::Sample &&
+        station.latest().time_s != station_time_s) {
+      station_time_s = station.latest().time_s;
       input.total_station = station.latest().pose;
     }
     if (imu.poll(now) == sensorlink::ImuClient::Event::Sample) input.imu = imu.latest().attitude_rad;

@@ -4,7 +4,9 @@ Every process is started and stopped by its test and bounded in time.
 
 usage: hil_test.py MLA OUT_DIR -k CASE   (pytest options after OUT_DIR)
 """
+import csv
 import json
+import math
 import os
 import re
 import signal
@@ -22,6 +24,7 @@ K = float(os.environ.get("MLA_HIL_TIME_SCALE", "5"))
 OLAF = os.path.join(HERE, "olaf-sine-predicted.yaml")
 DCMA = "dcma-sine-predicted"
 CYCLE_S = 0.03
+STATION_RATE_HZ = 10.0  # the DCMA scenarios' total station
 
 
 class Process:
@@ -141,9 +144,25 @@ def phase_time(rows, arrow):
     return found[0]
 
 
+def manifold_travel_before_clamp(path, span_s):
+    """How far the manifold moved [m] over the span_s before the clamp closed, from a run's
+    timeseries.csv (the simulator's record: the true manifold)."""
+    with open(os.path.join(path, "timeseries.csv")) as f:
+        rows = list(csv.DictReader(f))
+    last = next(i for i, r in enumerate(rows) if r["phase"] == "clamped") - 1
+    t_clamp = float(rows[last]["t"])
+    first = min(range(last + 1), key=lambda i: abs(float(rows[i]["t"]) - (t_clamp - span_s)))
+    at = lambda r: [float(r["manifold_" + a + "_m"]) for a in "xyz"]
+    return math.dist(at(rows[last]), at(rows[first]))
+
+
 def test_dcma_connection_matches_the_in_process_run(procs):
-    """The DCMA sine connection over Modbus TCP and the sensor links: connected, the error at the
-    clamp within 2x the in-process run's (mla run) on the same scenario."""
+    """The DCMA sine connection over Modbus TCP and the sensor links: connected; the error at the
+    clamp within 2x the in-process run's (mla run) on the same scenario, plus, for the simulator's
+    true error, the manifold's travel over the delay the links add to the loop: the encoders
+    read and the command written once a cycle each (two PLC cycles), and a station measurement
+    waiting for its request (a third of its period: the controller asks three times per
+    measurement)."""
     scenario = "dcma-sine-predicted"
     inproc = folder("dcma_inprocess")
     subprocess.run([MLA, "run", scenario, "--quiet", "--out", inproc], check=True, timeout=600,
@@ -161,7 +180,10 @@ def test_dcma_connection_matches_the_in_process_run(procs):
     assert reference["connected"] and c["connected"] and p["connected"]
     assert c["end_of_scenario"] and c["final_phase"] == "parked"
     assert c["link_losses"] == 0
-    assert p["coupler_error_at_clamp_m"] <= 2 * reference["coupler_error_at_clamp_m"]
+    link_delay_s = 2 * CYCLE_S + 1.0 / (3 * STATION_RATE_HZ)
+    travel = manifold_travel_before_clamp(plant_out, link_delay_s)
+    print("manifold travel over the links' delay", travel)
+    assert p["coupler_error_at_clamp_m"] <= 2 * reference["coupler_error_at_clamp_m"] + travel
     assert c["coupler_error_at_clamp_m"] <= 2 * reference["coupler_error_at_clamp_m"]
 
 

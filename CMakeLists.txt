@@ -17,7 +17,6 @@ option(MLA_BUILD_EXAMPLES "Build the tutorial programs in examples/ (CTest runs 
 set(MLA_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address;undefined")
 option(MLA_FUZZ "Build the libFuzzer binaries of fuzz/ (needs clang)" OFF)
 option(MLA_PRECOMPILE_HEADERS "Precompile the headers the test suites and the command-line tool share (faster builds)" ON)
-
 option(MLA_USE_LLD "Link with LLVM's lld when the compiler can (Debian lld)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")

@@ -15,7 +15,8 @@ endif()
 add_executable(mla main.cpp command_registry.cpp cli_flags.cpp stop_signals.cpp ${MLA_COMMAND_SOURCES})
 target_compile_options(mla PRIVATE ${MLA_WARNINGS})
 target_include_directories(mla PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# CLI11 and nlohmann/json, header-only, were half of each subcommand's compile time: parsed once.
+# CLI11 and nlohmann/json, header-only, parsed once for all the units (15 % of a unit's compile
+# time; CLI11's inline virtual functions are still compiled in every unit that includes it).
 if(MLA_PRECOMPILE_HEADERS)
   target_precompile_headers(mla PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>
                             <Eigen/Geometry> <filesystem> <fstream> <optional> <string> <vector>)

@@ -122,10 +122,9 @@ sim::ConnectionResult run_controller(const ControllerConfig& config, const std::
   plc::PlcClient plc(config.plc.host, config.plc.port, config.register_map,
                      {config.plc_response_timeout_s, config.plc_reconnect_interval_s});
   // The station is asked kStationRequestsPerMeasurement times per measurement period: a new
-  // measurement then waits at most that fraction of a period for its request. Asked at its own
-  // rate, a measurement waited up to a whole period more than in the simulation, and at the
-  // clamp the arm followed a manifold that much older (true error 40-48 mm over the links
-  // against 17 mm in process). A reply with the time stamp of the last one is the same
+  // measurement then waits at most that fraction of a period for its request (asked at its own
+  // rate, it would wait up to a whole period more than in the simulation, where a measurement
+  // arrives when it is made). A reply with the time stamp of the last one is the same
   // measurement, not a new sample.
   constexpr double kStationRequestsPerMeasurement = 3.0;
   sensorlink::TotalStationClient station(config.total_station,
